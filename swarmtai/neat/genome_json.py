@@ -1,0 +1,125 @@
+"""Genome files: the ``swarmtai-genome/1`` JSON format of DESIGN.md §7.
+
+``{"format": "swarmtai-genome/1", "inputs": n, "outputs": 3, "nodes": [...], "connections": [...]}``
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from swarmtai.errors import GenomeError
+from swarmtai.fileio import write_text_atomic
+from swarmtai.neat.genome import ConnectionGene, Genome, NodeGene, make_genome
+
+FORMAT = "swarmtai-genome/1"
+
+
+def genome_to_dict(genome: Genome) -> dict[str, Any]:
+    """The JSON-ready form of a genome."""
+    nodes: list[dict[str, Any]] = []
+    for n in genome.nodes:
+        if n.kind == "input":
+            nodes.append({"id": n.id, "kind": "input"})
+        else:
+            nodes.append({"id": n.id, "kind": n.kind, "bias": n.bias, "activation": n.activation})
+    connections = [
+        {
+            "innovation": c.innovation,
+            "src": c.src,
+            "dst": c.dst,
+            "weight": c.weight,
+            "enabled": c.enabled,
+        }
+        for c in genome.connections
+    ]
+    return {
+        "format": FORMAT,
+        "inputs": genome.n_inputs,
+        "outputs": genome.n_outputs,
+        "nodes": nodes,
+        "connections": connections,
+    }
+
+
+def _field(obj: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
+    if key not in obj:
+        raise GenomeError(f"{where}: missing field '{key}'")
+    value = obj[key]
+    # bool is an int in Python: reject it where a number is expected, and vice versa.
+    if isinstance(value, bool) != (kind is bool) or not isinstance(value, kind):
+        raise GenomeError(f"{where}: field '{key}' has the wrong type ({type(value).__name__})")
+    return value
+
+
+def _check_keys(obj: Any, allowed: set[str], where: str) -> None:
+    if not isinstance(obj, dict):
+        raise GenomeError(f"{where}: expected a JSON object")
+    unknown = sorted(set(obj) - allowed)
+    if unknown:
+        raise GenomeError(f"{where}: unknown field '{unknown[0]}'")
+
+
+def genome_from_dict(obj: Any) -> Genome:
+    """Parse and validate a genome dictionary; raise :class:`GenomeError` on any problem."""
+    _check_keys(obj, {"format", "inputs", "outputs", "nodes", "connections"}, "genome")
+    if obj.get("format") != FORMAT:
+        raise GenomeError(f"genome: format must be '{FORMAT}', got {obj.get('format')!r}")
+    n_inputs = _field(obj, "inputs", int, "genome")
+    n_outputs = _field(obj, "outputs", int, "genome")
+    nodes: list[NodeGene] = []
+    for i, raw in enumerate(_field(obj, "nodes", list, "genome")):
+        where = f"nodes[{i}]"
+        _check_keys(raw, {"id", "kind", "bias", "activation"}, where)
+        kind = _field(raw, "kind", str, where)
+        node_id = _field(raw, "id", int, where)
+        if kind == "input":
+            nodes.append(NodeGene(node_id, "input"))
+        elif kind in ("output", "hidden"):
+            bias = float(_field(raw, "bias", (int, float), where))
+            activation = _field(raw, "activation", str, where)
+            nodes.append(NodeGene(node_id, kind, bias, activation))
+        else:
+            raise GenomeError(f"{where}: unknown kind '{kind}'")
+    connections: list[ConnectionGene] = []
+    for i, raw in enumerate(_field(obj, "connections", list, "genome")):
+        where = f"connections[{i}]"
+        _check_keys(raw, {"innovation", "src", "dst", "weight", "enabled"}, where)
+        connections.append(
+            ConnectionGene(
+                _field(raw, "innovation", int, where),
+                _field(raw, "src", int, where),
+                _field(raw, "dst", int, where),
+                float(_field(raw, "weight", (int, float), where)),
+                _field(raw, "enabled", bool, where),
+            )
+        )
+    return make_genome(n_inputs, n_outputs, nodes, connections)
+
+
+def load_genome(path: str | os.PathLike[str]) -> Genome:
+    """Read a genome file; any problem (missing file, bad JSON, invalid genome) is a GenomeError."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise GenomeError(f"cannot read genome file {path}: {exc.strerror}") from exc
+    try:
+        obj = json.loads(text, parse_constant=_reject_constant)
+    except (json.JSONDecodeError, ValueError) as exc:
+        raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
+    try:
+        return genome_from_dict(obj)
+    except GenomeError as exc:
+        raise GenomeError(f"{path}: {exc}") from exc
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"non-finite number {name}")
+
+
+def save_genome(path: str | os.PathLike[str], genome: Genome) -> None:
+    """Write a genome file atomically (a temporary file renamed over the target)."""
+    write_text_atomic(Path(path), json.dumps(genome_to_dict(genome), indent=1) + "\n")

@@ -1,0 +1,65 @@
+"""Physical parameters of the robots, sensors, arena and energy model (DESIGN.md §2-4).
+
+These are *tunable numbers*: the kernel reads them at run time, so changing one never
+recompiles. The structure (robots per arena, number of inputs) lives in the task.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """Robot, sensor, arena and energy parameters; defaults are the paper's (DESIGN.md §2-4)."""
+
+    arena_half: float = 1.5
+    """Inner wall faces at +-arena_half metres (3 m x 3 m arena, §3.1)."""
+    robot_radius: float = 0.04
+    """8 cm diameter robots (§3.1)."""
+    wheel_base: float = 0.053
+    """Distance between the wheels (original code)."""
+    max_speed: float = 0.12
+    """Maximum wheel speed in m/s (§3.1)."""
+    dt: float = 0.1
+    """Control step in seconds."""
+    steps: int = 2500
+    """Steps per trial: 250 s (§3.1)."""
+    sample_every: int = 50
+    """Aggregation behaviours are sampled every 5 s = 50 steps (§3.2)."""
+    obstacle_range: float = 0.10
+    obstacle_rays: int = 1
+    robot_range: float = 0.25
+    robot_rays: int = 3
+    count_range: float = 0.25
+    station_range: float = 1.0
+    station_rays: int = 4
+    station_radius: float = 0.04
+    """Charging station: a disc of a robot's size at the origin (§4.1)."""
+    energy_max: float = 1000.0
+    drain_idle: float = 5.0
+    """Energy units per second with the motors off (§4.1)."""
+    drain_motor: float = 5.0
+    """Extra units per second with both wheels at full speed (§4.1)."""
+    charge_rate: float = 100.0
+    """Units per second while charging (§4.1)."""
+    charge_tolerance: float = 0.0025
+    """A robot may begin charging only if it moved less than 2.5 mm in the step, and keeps
+    charging while it stays within 2.5 mm of where it began (original code)."""
+    cluster_distance: float = 0.25
+    """Two robots closer than this are in the same cluster (b_cl, Eq. 2)."""
+    wall_margin: float = 0.1
+    """Random start positions keep centres this far from the walls (§3.1)."""
+    min_separation: float = 0.5
+    """Random start positions keep robots (and the station) this far apart (§3.1)."""
+
+    @property
+    def d_max(self) -> float:
+        """Half the arena diagonal, the normaliser of every distance (§3.2, Eq. 1)."""
+        return math.hypot(self.arena_half, self.arena_half)
+
+    @property
+    def sectors(self) -> int:
+        """Every proximity sensor is a ring of 8 sectors of 45 degrees (DESIGN.md §2)."""
+        return 8

@@ -1,0 +1,291 @@
+"""The NumPy reference simulator: the model of DESIGN.md §2-4 written for clarity, not speed.
+
+It runs one world at a time, one robot at a time, in float64, and returns the same
+:class:`~swarmtai.sim.result.SimResult` as the Taichi kernels. The tests compare the two; the
+benchmark uses it as the baseline.
+
+One step of one world:
+
+1. every living robot senses (from the poses at the start of the step) and runs its network;
+2. actuators: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``, both 0 when ``o2 > 0.5``;
+3. every robot proposes its differential-drive move (exact arc);
+4. a proposal is accepted only if it overlaps no wall and neither the previous nor the proposed
+   position of any other robot; otherwise the robot keeps its position (its heading still turns);
+5. sharing: the station is claimed, kept or released, energy is drained and charged, robots die;
+6. the step's statistics are recorded.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.neat.phenotype import Phenotype, activate
+from swarmtai.sim import layout
+from swarmtai.sim import result as rec
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import SimResult, Trace
+from swarmtai.tasks.base import Task
+
+INF = math.inf
+SMALL_TURN = 1e-4
+"""Below this half-turn angle (rad) the arc's sin(h)/h is replaced by its series 1 - h^2/6."""
+
+
+def ray_disc(ox: float, oy: float, ux: float, uy: float, cx: float, cy: float, r: float) -> float:
+    """Distance along the ray (o, u) to the disc (c, r); 0 if o is inside it, inf if missed."""
+    mx, my = ox - cx, oy - cy
+    cc = mx * mx + my * my - r * r
+    if cc <= 0.0:
+        return 0.0
+    b = mx * ux + my * uy
+    if b >= 0.0:
+        return INF
+    disc = b * b - cc
+    if disc < 0.0:
+        return INF
+    return -b - math.sqrt(disc)
+
+
+def ray_walls(ox: float, oy: float, ux: float, uy: float, half: float) -> float:
+    """Distance along the ray (o, u) to the arena's walls at +-half."""
+    t = INF
+    if ux > 0.0:
+        t = min(t, (half - ox) / ux)
+    elif ux < 0.0:
+        t = min(t, (-half - ox) / ux)
+    if uy > 0.0:
+        t = min(t, (half - oy) / uy)
+    elif uy < 0.0:
+        t = min(t, (-half - oy) / uy)
+    return max(t, 0.0)
+
+
+def arc_move(
+    x: float, y: float, theta: float, vl: float, vr: float, p: SimParams
+) -> tuple[float, float, float]:
+    """Differential drive, exact arc integration over one step (DESIGN.md §2).
+
+    v = (vl + vr)/2, w = (vr - vl)/L; the robot travels the chord 2 (v/w) sin(w dt / 2) in the
+    direction theta + w dt / 2 (a straight line when w = 0). The heading is wrapped to [-pi, pi).
+    """
+    v = 0.5 * (vl + vr)
+    omega = (vr - vl) / p.wheel_base
+    half = 0.5 * omega * p.dt
+    sinc = 1.0 - half * half / 6.0 if abs(half) < SMALL_TURN else math.sin(half) / half
+    chord = v * p.dt * sinc
+    heading = theta + omega * p.dt
+    heading -= 2.0 * math.pi * math.floor((heading + math.pi) / (2.0 * math.pi))
+    return x + chord * math.cos(theta + half), y + chord * math.sin(theta + half), heading
+
+
+def drain(vl: float, vr: float, p: SimParams) -> float:
+    """Energy spent in one step: (5 + 5 (|vl| + |vr|) / (2 vmax)) dt (§4.1)."""
+    return (p.drain_idle + p.drain_motor * (abs(vl) + abs(vr)) / (2.0 * p.max_speed)) * p.dt
+
+
+def _ring(
+    x: float,
+    y: float,
+    theta: float,
+    angles: npt.NDArray[np.float64],
+    reach: float,
+    p: SimParams,
+    hit: object,
+) -> list[float]:
+    """The 8 sector readings 2 d / reach - 1 of a ring whose rays start on the perimeter."""
+    n = len(angles) // layout.SECTORS
+    readings = []
+    for sector in range(layout.SECTORS):
+        d = reach
+        for a in angles[sector * n : (sector + 1) * n]:
+            ux, uy = math.cos(theta + a), math.sin(theta + a)
+            ox, oy = x + p.robot_radius * ux, y + p.robot_radius * uy
+            d = min(d, hit(ox, oy, ux, uy))  # type: ignore[operator]
+        readings.append(2.0 * d / reach - 1.0)
+    return readings
+
+
+class _World:
+    """One trial of one genome, stepped by :func:`simulate`."""
+
+    def __init__(self, task: Task, p: SimParams, phenotype: Phenotype, start: npt.NDArray) -> None:
+        self.task, self.p, self.net = task, p, phenotype
+        self.n = start.shape[0]
+        self.x, self.y, self.theta = (start[:, k].astype(np.float64).copy() for k in range(3))
+        self.energy = np.full(self.n, p.energy_max)
+        self.alive = np.ones(self.n, bool)
+        self.death = np.full(self.n, -1, np.int32)
+        self.memory = [np.zeros(phenotype.n_nodes) for _ in range(self.n)]
+        self.owner = -1
+        self.anchor = (0.0, 0.0)
+        self.angles = {
+            "obstacle": layout.ray_angles(p.obstacle_rays),
+            "robot": layout.ray_angles(p.robot_rays),
+            "station": layout.ray_angles(p.station_rays),
+        }
+
+    def sense(self, r: int) -> list[float]:
+        """The network inputs of robot r (DESIGN.md §2 sensor table and input order)."""
+        p, x, y, th = self.p, self.x[r], self.y[r], self.theta[r]
+        others = [j for j in range(self.n) if j != r]
+        rad = p.robot_radius
+
+        def obstacle(ox: float, oy: float, ux: float, uy: float) -> float:
+            d = ray_walls(ox, oy, ux, uy, p.arena_half)
+            for j in others:
+                d = min(d, ray_disc(ox, oy, ux, uy, self.x[j], self.y[j], rad))
+            return d
+
+        def robot(ox: float, oy: float, ux: float, uy: float) -> float:
+            return min(
+                (ray_disc(ox, oy, ux, uy, self.x[j], self.y[j], rad) for j in others), default=INF
+            )
+
+        inputs = _ring(x, y, th, self.angles["obstacle"], p.obstacle_range, p, obstacle)
+        inputs += _ring(x, y, th, self.angles["robot"], p.robot_range, p, robot)
+        if not self.task.sharing:
+            near = sum(
+                1 for j in others if math.hypot(self.x[j] - x, self.y[j] - y) < p.count_range
+            )
+            inputs.append(2.0 * near / (self.n - 1) - 1.0)
+            return inputs
+
+        def station(ox: float, oy: float, ux: float, uy: float) -> float:
+            return ray_disc(ox, oy, ux, uy, 0.0, 0.0, p.station_radius)
+
+        inputs += _ring(x, y, th, self.angles["station"], p.station_range, p, station)
+        inputs.append(2.0 * self.energy[r] / p.energy_max - 1.0)
+        inputs.append(1.0 if self.owner == r else -1.0)
+        return inputs
+
+    def step(self, t: int) -> tuple[npt.NDArray, npt.NDArray, npt.NDArray]:
+        """Advance one step; return (inputs, outputs, wheels), NaN rows for dead robots."""
+        p, n = self.p, self.n
+        inputs = np.full((n, self.net.n_inputs), np.nan)
+        outputs = np.full((n, self.net.n_outputs), np.nan)
+        wheels = np.zeros((n, 2))
+        for r in np.nonzero(self.alive)[0]:
+            inputs[r] = self.sense(r)
+            self.memory[r] = activate(self.net, inputs[r], self.memory[r])
+            outputs[r] = self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
+            if outputs[r, 2] <= 0.5:  # o2 > 0.5 stops both wheels (§3.1)
+                wheels[r] = (2.0 * outputs[r, :2] - 1.0) * p.max_speed
+        proposed = [arc_move(self.x[r], self.y[r], self.theta[r], *wheels[r], p) for r in range(n)]
+        limit, two_r_sq = p.arena_half - p.robot_radius, (2.0 * p.robot_radius) ** 2
+
+        def free(r: int) -> bool:
+            qx, qy, _ = proposed[r]
+            if abs(qx) > limit or abs(qy) > limit:
+                return False
+            for j in range(n):
+                if j == r:
+                    continue
+                if (qx - self.x[j]) ** 2 + (qy - self.y[j]) ** 2 < two_r_sq:
+                    return False
+                if (qx - proposed[j][0]) ** 2 + (qy - proposed[j][1]) ** 2 < two_r_sq:
+                    return False
+            return True
+
+        accepted = [free(r) for r in range(n)]
+        old_x, old_y = self.x.copy(), self.y.copy()
+        for r in range(n):
+            if accepted[r]:
+                self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
+            self.theta[r] = proposed[r][2]
+        if self.task.sharing:
+            self._energy(t, wheels, old_x, old_y)
+        return inputs, outputs, wheels
+
+    def _energy(self, t: int, wheels: npt.NDArray, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
+        """Station ownership, charging, drain and death (§4.1, DESIGN.md §4)."""
+        p = self.p
+        tol_sq, station_sq = p.charge_tolerance**2, p.station_radius**2
+        released = -1
+        if self.owner >= 0:
+            o = self.owner
+            on_station = self.x[o] ** 2 + self.y[o] ** 2 <= station_sq
+            still = (self.x[o] - self.anchor[0]) ** 2 + (self.y[o] - self.anchor[1]) ** 2 <= tol_sq
+            if not (self.alive[o] and on_station and still):
+                released, self.owner = o, -1
+        if self.owner < 0:
+            for r in range(self.n):
+                moved_sq = (self.x[r] - old_x[r]) ** 2 + (self.y[r] - old_y[r]) ** 2
+                on_station = self.x[r] ** 2 + self.y[r] ** 2 <= station_sq
+                if self.alive[r] and r != released and moved_sq < tol_sq and on_station:
+                    self.owner, self.anchor = r, (self.x[r], self.y[r])
+                    break
+        for r in np.nonzero(self.alive)[0]:
+            gain = p.charge_rate * p.dt if self.owner == r else 0.0
+            self.energy[r] = min(p.energy_max, self.energy[r] - drain(*wheels[r], p) + gain)
+            if self.energy[r] <= 0.0:
+                self.energy[r], self.alive[r], self.death[r] = 0.0, False, t + 1
+                if self.owner == r:
+                    self.owner = -1
+
+
+def simulate(
+    task: Task,
+    params: SimParams,
+    phenotypes: Sequence[Phenotype],
+    poses: npt.NDArray[np.float64],
+    *,
+    steps: int | None = None,
+    trace: bool = False,
+) -> SimResult:
+    """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes."""
+    p = params
+    steps = p.steps if steps is None else steps
+    n_g, (n_t, n_r, _) = len(phenotypes), poses.shape
+    n_s = steps // p.sample_every
+    final_pose = np.zeros((n_g, n_t, n_r, 3))
+    final_energy = np.zeros((n_g, n_t, n_r))
+    death = np.zeros((n_g, n_t, n_r), np.int32)
+    samples = np.zeros((n_g, n_t, n_s, n_r, 2))
+    stats = np.zeros((n_g, n_t, len(rec.STAT_NAMES)))
+    n_in = task.n_inputs
+    if trace:
+        t_pose = np.zeros((n_g, n_t, steps + 1, n_r, 3), np.float32)
+        t_energy = np.zeros((n_g, n_t, steps + 1, n_r))
+        t_in = np.zeros((n_g, n_t, steps, n_r, n_in), np.float32)
+        t_out = np.zeros((n_g, n_t, steps, n_r, task.n_outputs), np.float32)
+        t_charge = np.zeros((n_g, n_t, steps, n_r), np.int8)
+    for g, net in enumerate(phenotypes):
+        for trial in range(n_t):
+            w = _World(task, p, net, poses[trial])
+            if trace:
+                t_pose[g, trial, 0] = np.stack([w.x, w.y, w.theta], -1)
+                t_energy[g, trial, 0] = w.energy
+            for t in range(steps):
+                inputs, outputs, wheels = w.step(t)
+                if task.sharing:
+                    _record_sharing(stats[g, trial], w, wheels, p)
+                if (t + 1) % p.sample_every == 0:
+                    samples[g, trial, (t + 1) // p.sample_every - 1] = np.stack([w.x, w.y], -1)
+                if trace:
+                    t_pose[g, trial, t + 1] = np.stack([w.x, w.y, w.theta], -1)
+                    t_energy[g, trial, t + 1] = w.energy
+                    t_in[g, trial, t], t_out[g, trial, t] = inputs, outputs
+                    t_charge[g, trial, t, :] = 0
+                    if w.owner >= 0:
+                        t_charge[g, trial, t, w.owner] = 1
+            final_pose[g, trial] = np.stack([w.x, w.y, w.theta], -1)
+            final_energy[g, trial] = w.energy
+            death[g, trial] = w.death
+    traced = Trace(t_pose, t_energy, t_in, t_out, t_charge) if trace else None
+    return SimResult(final_pose, final_energy, death, samples, stats, traced)
+
+
+def _record_sharing(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimParams) -> None:
+    """Accumulate one step of the sharing statistics (F_s Eq. 6, b_simple Eq. 7, b_extra Eq. 8)."""
+    stats[rec.ENERGY_SUM] += w.energy.sum()
+    alive = np.nonzero(w.alive)[0]
+    if alive.size == 0:
+        return
+    stats[rec.ALIVE_STEPS] += 1.0
+    stats[rec.ALIVE_ENERGY] += w.energy[alive].sum() / alive.size
+    stats[rec.ALIVE_SPEED] += np.abs(0.5 * (wheels[alive, 0] + wheels[alive, 1])).sum() / alive.size
+    stats[rec.ALIVE_DISTANCE] += np.hypot(w.x[alive], w.y[alive]).sum() / alive.size

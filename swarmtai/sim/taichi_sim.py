@@ -1,0 +1,198 @@
+"""The Taichi simulator: builds a batch's arrays, launches the fused kernel, returns records.
+
+Buffers are allocated once at capacity and grown geometrically when a larger batch arrives, so a
+new generation of the same task reuses them; the kernel takes NumPy arrays as ndarrays and so is
+never recompiled for a new batch or network size (STACK_NOTES.md).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
+from swarmtai.sim import backend, layout
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
+from swarmtai.tasks.base import Task
+
+
+def pack_params(p: SimParams) -> npt.NDArray[np.float64]:
+    """The kernel's float64 parameter vector (slot order of ``kernels/step.py``)."""
+    return np.array(
+        [
+            p.arena_half,
+            p.robot_radius,
+            p.wheel_base,
+            p.max_speed,
+            p.dt,
+            p.obstacle_range,
+            p.robot_range,
+            p.count_range,
+            p.station_range,
+            p.station_radius,
+            p.energy_max,
+            p.drain_idle,
+            p.drain_motor,
+            p.charge_rate,
+            p.charge_tolerance,
+        ],
+        np.float64,
+    )
+
+
+def ray_table(p: SimParams) -> npt.NDArray[np.float32]:
+    """(rays, 2) cos/sin of every ray angle: obstacle, then robot, then station rings."""
+    angles = np.concatenate(
+        [layout.ray_angles(n) for n in (p.obstacle_rays, p.robot_rays, p.station_rays)]
+    )
+    return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], -1), np.float32)
+
+
+class _Buffers:
+    """Per-world state and record arrays, sized for ``worlds`` worlds and ``nodes`` nodes."""
+
+    def __init__(self, worlds: int, robots: int, nodes: int, samples: int) -> None:
+        self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
+        self.pose = np.zeros((worlds, robots, 3), np.float32)
+        self.energy = np.zeros((worlds, robots), np.float64)
+        self.death = np.zeros((worlds, robots), np.int32)
+        self.values = np.zeros((worlds, robots, 2, nodes), np.float32)
+        self.scratch = np.zeros((worlds, robots, 8), np.float32)
+        self.sample = np.zeros((worlds, max(samples, 1), robots, 2), np.float32)
+        self.stats = np.zeros((worlds, len(STAT_NAMES)), np.float64)
+
+    def fits(self, worlds: int, robots: int, nodes: int, samples: int) -> bool:
+        return (
+            worlds <= self.worlds
+            and robots == self.robots
+            and nodes <= self.nodes
+            and samples <= self.samples
+        )
+
+
+def _grow(have: int, need: int) -> int:
+    return have if need <= have else max(need, 2 * have)
+
+
+class TaichiSimulator:
+    """Simulates batches of phenotypes on one task with the fused Taichi kernel."""
+
+    def __init__(self, task: Task, params: SimParams | None = None, arch: str = "cpu") -> None:
+        backend.init(arch)
+        from swarmtai.kernels import step  # imported after ti.init, on first use
+
+        self._kernel = step.run_worlds
+        self.task = task
+        self.params = params or SimParams()
+        self._params = pack_params(self.params)
+        self._rays = ray_table(self.params)
+        self._buffers: _Buffers | None = None
+        self._dummy = {
+            "pose": np.zeros((1, 1, 1, 3), np.float32),
+            "energy": np.zeros((1, 1, 1), np.float64),
+            "inputs": np.zeros((1, 1, 1, 1), np.float32),
+            "outputs": np.zeros((1, 1, 1, 1), np.float32),
+            "charging": np.zeros((1, 1, 1), np.int8),
+        }
+
+    def _buffers_for(self, worlds: int, robots: int, nodes: int, samples: int) -> _Buffers:
+        """The buffers, reallocated (geometrically larger) only when this batch does not fit."""
+        b = self._buffers
+        if b is None or b.robots != robots:
+            b = _Buffers(worlds, robots, nodes, samples)
+        elif not b.fits(worlds, robots, nodes, samples):
+            b = _Buffers(
+                _grow(b.worlds, worlds), robots, _grow(b.nodes, nodes), _grow(b.samples, samples)
+            )
+        self._buffers = b
+        return b
+
+    def run(
+        self,
+        phenotypes: Sequence[Phenotype] | PhenotypeBatch,
+        poses: npt.NDArray[np.float64],
+        *,
+        steps: int | None = None,
+        trace: bool = False,
+    ) -> SimResult:
+        """Simulate every genome in every trial; ``poses`` (T, R, 3) is shared by all genomes."""
+        batch = phenotypes if isinstance(phenotypes, PhenotypeBatch) else flatten(phenotypes)
+        p, task = self.params, self.task
+        if batch.n_inputs != task.n_inputs or batch.n_outputs != task.n_outputs:
+            raise ValueError(
+                f"{task.name} networks need {task.n_inputs} inputs and {task.n_outputs} outputs"
+            )
+        steps = p.steps if steps is None else steps
+        n_t, n_r, _ = poses.shape
+        n_g, n_w = batch.n_genomes, batch.n_genomes * n_t
+        n_s = steps // p.sample_every
+        buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s)
+        tr = self._trace_arrays(n_w, steps, n_r) if trace else self._dummy
+        self._kernel(
+            task.sharing,
+            trace,
+            n_w,
+            n_t,
+            n_r,
+            task.n_inputs,
+            steps,
+            p.sample_every,
+            p.obstacle_rays,
+            p.robot_rays,
+            p.station_rays,
+            self._params,
+            self._rays,
+            np.ascontiguousarray(poses, np.float32),
+            batch.eval_start,
+            batch.order,
+            batch.bias,
+            batch.activation,
+            batch.conn_start,
+            batch.conn_src,
+            batch.conn_weight,
+            batch.conn_recurrent,
+            buf.pose,
+            buf.energy,
+            buf.death,
+            buf.values,
+            buf.scratch,
+            buf.sample,
+            buf.stats,
+            tr["pose"],
+            tr["energy"],
+            tr["inputs"],
+            tr["outputs"],
+            tr["charging"],
+        )
+        shape = (n_g, n_t)
+        traced = None
+        if trace:
+            traced = Trace(
+                pose=tr["pose"].reshape(*shape, *tr["pose"].shape[1:]),
+                energy=tr["energy"].reshape(*shape, *tr["energy"].shape[1:]),
+                inputs=tr["inputs"].reshape(*shape, *tr["inputs"].shape[1:]),
+                outputs=tr["outputs"].reshape(*shape, *tr["outputs"].shape[1:]),
+                charging=tr["charging"].reshape(*shape, *tr["charging"].shape[1:]),
+            )
+        return SimResult(
+            final_pose=buf.pose[:n_w].astype(np.float64).reshape(*shape, n_r, 3),
+            final_energy=buf.energy[:n_w].copy().reshape(*shape, n_r),
+            death_step=buf.death[:n_w].copy().reshape(*shape, n_r),
+            samples=buf.sample[:n_w, :n_s].astype(np.float64).reshape(*shape, n_s, n_r, 2),
+            stats=buf.stats[:n_w].copy().reshape(*shape, len(STAT_NAMES)),
+            trace=traced,
+        )
+
+    def _trace_arrays(self, worlds: int, steps: int, robots: int) -> dict[str, npt.NDArray]:
+        """Fresh trace arrays; inputs and outputs start as NaN (dead robots never write)."""
+        task = self.task
+        return {
+            "pose": np.zeros((worlds, steps + 1, robots, 3), np.float32),
+            "energy": np.zeros((worlds, steps + 1, robots), np.float64),
+            "inputs": np.full((worlds, steps, robots, task.n_inputs), np.nan, np.float32),
+            "outputs": np.full((worlds, steps, robots, task.n_outputs), np.nan, np.float32),
+            "charging": np.zeros((worlds, steps, robots), np.int8),
+        }

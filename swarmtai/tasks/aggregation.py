@@ -1,0 +1,66 @@
+"""The aggregation task (paper §3): 7 robots must form a single cluster.
+
+Fitness F_a (Eq. 1) and the behaviour characterisations b_cm (Eq. 2), b_cl (Eq. 3) and
+b_cmcl (Eq. 4), computed from the positions the simulator samples every 5 s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import SimResult
+
+
+def centre_distances(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """(..., R, 2) positions -> (..., R) distances of the robots to their centre of mass."""
+    centre = positions.mean(axis=-2, keepdims=True)
+    return np.linalg.norm(positions - centre, axis=-1)
+
+
+def cluster_counts(positions: npt.NDArray[np.float64], distance: float) -> npt.NDArray[np.int64]:
+    """(..., R, 2) -> (...) number of clusters: single linkage, robots closer than ``distance``.
+
+    Two robots belong to the same cluster if they are closer than their sensor range (§3.2,
+    Eq. 3). Connected components come from the transitive closure of the adjacency matrix
+    (repeated boolean squaring); a robot starts a new cluster when no lower-index robot reaches it.
+    """
+    delta = positions[..., :, None, :] - positions[..., None, :, :]
+    reach = np.einsum("...k,...k->...", delta, delta) < distance * distance
+    n = positions.shape[-2]
+    steps = 1
+    while steps < n:
+        reach = np.matmul(reach.astype(np.int32), reach.astype(np.int32)) > 0
+        steps *= 2
+    lower = np.tril(np.ones((n, n), bool), k=-1)
+    return (~np.any(reach & lower, axis=-1)).sum(axis=-1)
+
+
+@dataclass(frozen=True)
+class Aggregation:
+    """Aggregation (§3.1): 17 inputs (obstacle[8], robot[8], count), 3 outputs."""
+
+    n_robots: int = 7
+    name: str = "aggregation"
+    n_inputs: int = 17
+    n_outputs: int = 3
+    sharing: bool = False
+    behaviour_names: tuple[str, ...] = ("cm", "cl", "cmcl")
+
+    def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
+        """F_a = (1/N) sum_i (1 - |R_T - r_{i,T}| / d_max), Eq. 1 (§3.2). (G, T)."""
+        final = result.final_pose[..., :2]
+        return np.mean(1.0 - centre_distances(final) / params.d_max, axis=-1)
+
+    def behaviours(
+        self, result: SimResult, params: SimParams
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """b_cm (Eq. 2), b_cl (Eq. 3), b_cmcl (Eq. 4), element-wise means over trials (§3.2)."""
+        samples = result.samples  # (G, T, S, R, 2)
+        cm = centre_distances(samples).mean(axis=-1) / params.d_max
+        cl = cluster_counts(samples, params.cluster_distance) / samples.shape[-2]
+        cm, cl = cm.mean(axis=1), cl.mean(axis=1)
+        return {"cm": cm, "cl": cl, "cmcl": np.concatenate([cm, cl], axis=-1)}

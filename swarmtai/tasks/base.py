@@ -1,0 +1,44 @@
+"""What a task is: the structure of its swarm and how a batch's records become scores."""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import SimResult
+
+TRIAL_FITNESS_FLOOR = 1e-4
+"""Trial fitness floor of the harmonic mean (DESIGN.md §3)."""
+
+
+class Task(Protocol):
+    """A task fixes the swarm's structure and turns simulation records into fitness/behaviours."""
+
+    name: str
+    n_robots: int
+    n_inputs: int
+    n_outputs: int
+    sharing: bool
+    """True when robots have energy and the station exists (selects the kernel variant)."""
+    behaviour_names: tuple[str, ...]
+
+    def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
+        """(G, T) fitness of every trial."""
+
+    def behaviours(
+        self, result: SimResult, params: SimParams
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """Every behaviour characterisation of the task: name -> (G, D), mean over trials."""
+
+
+def harmonic_mean(trial_fitness: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Combine the trials of each genome by the harmonic mean, each trial floored at 1e-4.
+
+    The paper combines the 10 trial fitnesses by the harmonic mean (§3.2, after Şahin et al.);
+    the floor keeps a zero-fitness trial from making the mean undefined. (G, T) -> (G,).
+    """
+    floored = np.maximum(np.asarray(trial_fitness, np.float64), TRIAL_FITNESS_FLOOR)
+    return floored.shape[-1] / np.sum(1.0 / floored, axis=-1)

@@ -1,0 +1,56 @@
+"""The resource sharing task (paper §4): 5 robots share one charging station.
+
+Fitness F_s (Eq. 6) and the behaviour characterisations b_simple (Eq. 7) and b_extra (Eq. 8),
+computed from the per-trial accumulators the simulator keeps in float64.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.sim import result as rec
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import SimResult
+
+
+def _per_alive_step(result: SimResult, column: int) -> npt.NDArray[np.float64]:
+    """Mean over the A steps with at least one robot alive of an alive-robot mean; 0 if A = 0."""
+    alive_steps = result.stats[..., rec.ALIVE_STEPS]
+    total = result.stats[..., column]
+    return np.divide(total, alive_steps, out=np.zeros_like(total), where=alive_steps > 0)
+
+
+@dataclass(frozen=True)
+class Sharing:
+    """Resource sharing (§4.1): 26 inputs (obstacle[8], robot[8], station[8], energy,
+    charging), 3 outputs."""
+
+    n_robots: int = 5
+    name: str = "sharing"
+    n_inputs: int = 26
+    n_outputs: int = 3
+    sharing: bool = True
+    behaviour_names: tuple[str, ...] = ("simple", "extra")
+
+    def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
+        """F_s = 0.9 |a_T|/N + 0.1 sum_t sum_i e_{i,t} / (T N e_max), Eq. 6 (§4.2). (G, T)."""
+        n = result.death_step.shape[-1]
+        steps = params.steps
+        energy = result.stats[..., rec.ENERGY_SUM] / (steps * n * params.energy_max)
+        return 0.9 * result.survivors / n + 0.1 * energy
+
+    def behaviours(
+        self, result: SimResult, params: SimParams
+    ) -> dict[str, npt.NDArray[np.float64]]:
+        """b_simple (Eq. 7) and b_extra (Eq. 8), element-wise means over trials (§4.2)."""
+        n = result.death_step.shape[-1]
+        survivors = result.survivors / n
+        energy = _per_alive_step(result, rec.ALIVE_ENERGY) / params.energy_max
+        speed = _per_alive_step(result, rec.ALIVE_SPEED) / params.max_speed
+        distance = _per_alive_step(result, rec.ALIVE_DISTANCE) / params.d_max
+        simple = np.stack([survivors, energy], axis=-1).mean(axis=1)
+        extra = np.stack([survivors, energy, speed, distance], axis=-1).mean(axis=1)
+        return {"simple": simple, "extra": extra}
