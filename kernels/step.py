@@ -140,7 +140,7 @@ def run_worlds(
     drain_motor = params[P_DRAIN_MOTOR]
     charge_gain = params[P_CHARGE_RATE] * params[P_DT]
     dt64 = params[P_DT]
-    vmax64 = params[P_VMAX]
+    vmax64 = ti.cast(vmax, f64)  # the float32 vmax the wheel speeds were computed with
     tol_sq = ti.cast(params[P_CHARGE_TOL] * params[P_CHARGE_TOL], f32)
     rad_sq = rad * rad
     two_r_sq = 4.0 * rad * rad
@@ -393,7 +393,7 @@ def run_worlds(
                             x = ti.cast(pose[w, r, 0], f64)
                             y = ti.cast(pose[w, r, 1], f64)
                             step_energy = step_energy + e_new
-                            step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64))
+                            step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64)) / vmax64
                             step_dist = step_dist + ti.sqrt(x * x + y * y)
                         energy[w, r] = e_new
                 # ---- 6: statistics (Eq. 6-8); dead robots hold 0 energy

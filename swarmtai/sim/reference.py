@@ -287,5 +287,25 @@ def _record_sharing(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimPa
         return
     stats[rec.ALIVE_STEPS] += 1.0
     stats[rec.ALIVE_ENERGY] += w.energy[alive].sum() / alive.size
-    stats[rec.ALIVE_SPEED] += np.abs(0.5 * (wheels[alive, 0] + wheels[alive, 1])).sum() / alive.size
+    speed = np.abs(0.5 * (wheels[alive, 0] + wheels[alive, 1])) / p.max_speed
+    stats[rec.ALIVE_SPEED] += speed.sum() / alive.size
     stats[rec.ALIVE_DISTANCE] += np.hypot(w.x[alive], w.y[alive]).sum() / alive.size
+
+
+class ReferenceSimulator:
+    """The reference simulator behind the same interface as the Taichi one."""
+
+    def __init__(self, task: Task, params: SimParams | None = None) -> None:
+        self.task = task
+        self.params = params or SimParams()
+
+    def run(
+        self,
+        phenotypes: Sequence[Phenotype],
+        poses: npt.NDArray[np.float64],
+        *,
+        steps: int | None = None,
+        trace: bool = False,
+    ) -> SimResult:
+        """Simulate every genome in every trial; see :func:`simulate`."""
+        return simulate(self.task, self.params, phenotypes, poses, steps=steps, trace=trace)

@@ -23,7 +23,8 @@ STAT_NAMES = (
 - ``energy_sum``: sum over t and robots of e_{i,t}, dead robots counting 0 (F_s, Eq. 6);
 - ``alive_steps``: A, the number of steps that end with at least one robot alive;
 - ``alive_energy_sum``: sum over those steps of the alive robots' mean energy (Eq. 7);
-- ``alive_speed_sum``: sum over those steps of the alive robots' mean |(vl+vr)/2| (Eq. 8);
+- ``alive_speed_sum``: sum over those steps of the alive robots' mean |(vl+vr)/2| / vmax
+  (Eq. 8; normalised in the simulator, by the vmax its wheel speeds were computed with);
 - ``alive_station_distance_sum``: same for the distance to the station (Eq. 8).
 """
 ENERGY_SUM, ALIVE_STEPS, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_DISTANCE = range(len(STAT_NAMES))

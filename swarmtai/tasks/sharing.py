@@ -49,7 +49,7 @@ class Sharing:
         n = result.death_step.shape[-1]
         survivors = result.survivors / n
         energy = _per_alive_step(result, rec.ALIVE_ENERGY) / params.energy_max
-        speed = _per_alive_step(result, rec.ALIVE_SPEED) / params.max_speed
+        speed = _per_alive_step(result, rec.ALIVE_SPEED)
         distance = _per_alive_step(result, rec.ALIVE_DISTANCE) / params.d_max
         simple = np.stack([survivors, energy], axis=-1).mean(axis=1)
         extra = np.stack([survivors, energy, speed, distance], axis=-1).mean(axis=1)

@@ -1,0 +1,194 @@
+"""The ``swarmtai`` command line (DESIGN.md §7).
+
+Every user error ends with one line ``error: ...`` on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from swarmtai.errors import SwarmtaiError
+
+ARCH = click.option(
+    "--arch",
+    type=click.Choice(["cpu", "cuda", "vulkan"]),
+    default="cpu",
+    show_default=True,
+    help="Taichi backend.",
+)
+
+
+@click.group()
+@click.version_option(package_name="swarmtai")
+def cli() -> None:
+    """Evolve neural controllers for robot swarms (Gomes et al. 2013)."""
+
+
+@cli.command()
+@click.argument("genome_path", metavar="GENOME.json", type=click.Path(path_type=Path))
+@click.option("--task", "task_name", required=True, help="aggregation or sharing.")
+@click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the placements.")
+@click.option(
+    "--poses",
+    "poses_path",
+    type=click.Path(path_type=Path),
+    help='Fix every trial\'s start: {"robots": [[x, y, theta], ...]}.',
+)
+@click.option(
+    "--trace",
+    "trace_path",
+    type=click.Path(path_type=Path),
+    help="Write per-step arrays (pose, energy, inputs, outputs, charging) to this .npz.",
+)
+@click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default 2500).")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@ARCH
+def evaluate(
+    genome_path: Path,
+    task_name: str,
+    trials: int,
+    seed: int,
+    poses_path: Path | None,
+    trace_path: Path | None,
+    steps: int | None,
+    as_json: bool,
+    arch: str,
+) -> None:
+    """Simulate one genome on a task and report its fitness and behaviours."""
+    import dataclasses
+
+    from swarmtai.evaluation import evaluate as run_evaluation
+    from swarmtai.neat.genome_json import load_genome
+    from swarmtai.sim.params import SimParams
+    from swarmtai.sim.taichi_sim import TaichiSimulator
+    from swarmtai.tasks import get_task
+    from swarmtai.tasks.placement import load_poses, random_poses
+
+    task = get_task(task_name)
+    genome = load_genome(genome_path)
+    if genome.n_inputs != task.n_inputs or genome.n_outputs != task.n_outputs:
+        raise SwarmtaiError(
+            f"{genome_path}: the {task.name} task needs {task.n_inputs} inputs and "
+            f"{task.n_outputs} outputs, the genome has {genome.n_inputs} and {genome.n_outputs}"
+        )
+    params = SimParams() if steps is None else dataclasses.replace(SimParams(), steps=steps)
+    if poses_path is not None:
+        start = load_poses(poses_path, task.n_robots, params)
+        poses = np.repeat(start[None], trials, axis=0)
+    else:
+        rng = np.random.default_rng(seed)
+        poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
+    simulator = TaichiSimulator(task, params, arch=arch)
+    ev = run_evaluation(simulator, [genome], poses, trace=trace_path is not None)
+    report: dict[str, Any] = {
+        "task": task.name,
+        "fitness": float(ev.fitness[0]),
+        "trial_fitness": [float(f) for f in ev.trial_fitness[0]],
+        "behaviour": {name: [float(v) for v in b[0]] for name, b in ev.behaviours.items()},
+        "complexity": genome.complexity,
+    }
+    if task.sharing:
+        report["survivors"] = [int(s) for s in ev.result.survivors[0]]
+    if trace_path is not None:
+        _write_trace(trace_path, ev.result.trace)
+    if as_json:
+        click.echo(json.dumps(report))
+        return
+    click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {trials} trials")
+    click.echo("trial fitness: " + " ".join(f"{f:.4f}" for f in report["trial_fitness"]))
+    if task.sharing:
+        click.echo("survivors: " + " ".join(str(s) for s in report["survivors"]))
+    for name, values in report["behaviour"].items():
+        shown = " ".join(f"{v:.3f}" for v in values[:6]) + (" ..." if len(values) > 6 else "")
+        click.echo(f"b_{name} ({len(values)}): {shown}")
+    click.echo(f"complexity: {genome.complexity}")
+
+
+def _write_trace(path: Path, trace: Any) -> None:
+    """Write the trace of the first genome's trials atomically (DESIGN.md §7 shapes)."""
+    from swarmtai.fileio import write_atomic
+
+    arrays = {
+        "pose": trace.pose[0],
+        "energy": trace.energy[0],
+        "inputs": trace.inputs[0],
+        "outputs": trace.outputs[0],
+        "charging": trace.charging[0],
+    }
+    try:
+        write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
+    except OSError as exc:
+        raise SwarmtaiError(f"cannot write trace {path}: {exc.strerror}") from exc
+
+
+@cli.group()
+def bench() -> None:
+    """Benchmarks (throughput, never asserted in tests)."""
+
+
+@bench.command("sim")
+@click.option("--genomes", type=click.IntRange(min=1), default=200, show_default=True)
+@click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
+@click.option("--steps", type=click.IntRange(min=50), default=2500, show_default=True)
+@click.option("--reference-worlds", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option("--reference-steps", type=click.IntRange(min=1), default=200, show_default=True)
+@click.option(
+    "--task",
+    "tasks",
+    multiple=True,
+    type=click.Choice(["aggregation", "sharing"]),
+    help="Only these tasks (default both).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@ARCH
+def bench_sim_command(
+    genomes: int,
+    trials: int,
+    steps: int,
+    reference_worlds: int,
+    reference_steps: int,
+    tasks: tuple[str, ...],
+    as_json: bool,
+    arch: str,
+) -> None:
+    """Robot-steps per second of the Taichi step and of the NumPy reference, both tasks."""
+    from swarmtai.bench import bench_sim, format_sim
+
+    result = bench_sim(
+        arch=arch,
+        genomes=genomes,
+        trials=trials,
+        steps=steps,
+        reference_worlds=reference_worlds,
+        reference_steps=reference_steps,
+        tasks=tasks or ("aggregation", "sharing"),
+    )
+    click.echo(json.dumps(result) if as_json else format_sim(result))
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the CLI, turning user errors into one line and exit code 2."""
+    try:
+        cli.main(args=argv, prog_name="swarmtai", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        sys.exit(exc.exit_code)
+    except click.exceptions.Abort:
+        click.echo("error: aborted", err=True)
+        sys.exit(130)
+    except click.ClickException as exc:
+        click.echo(f"error: {exc.format_message()}", err=True)
+        sys.exit(2)
+    except SwarmtaiError as exc:
+        click.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

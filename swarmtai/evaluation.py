@@ -1,0 +1,71 @@
+"""Evaluate genomes on a task: simulate a batch, then turn its records into scores.
+
+This is the one function the CLI (and later the evolution loop) calls to get fitness and
+behaviours of many genomes at once.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.neat.genome import Genome
+from swarmtai.neat.phenotype import Phenotype, compile_genome
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.result import SimResult
+from swarmtai.tasks.base import Task, harmonic_mean
+
+
+class Simulator(Protocol):
+    """What both simulators offer (:class:`~swarmtai.sim.taichi_sim.TaichiSimulator`,
+    :class:`~swarmtai.sim.reference.ReferenceSimulator`)."""
+
+    task: Task
+    params: SimParams
+
+    def run(
+        self,
+        phenotypes: Sequence[Phenotype],
+        poses: npt.NDArray[np.float64],
+        *,
+        steps: int | None = None,
+        trace: bool = False,
+    ) -> SimResult:
+        """Simulate every genome in every trial (poses (T, R, 3) shared by all genomes)."""
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Scores of G genomes over T trials."""
+
+    trial_fitness: npt.NDArray[np.float64]
+    """(G, T) task fitness of every trial."""
+    fitness: npt.NDArray[np.float64]
+    """(G,) harmonic mean over trials (DESIGN.md §3)."""
+    behaviours: dict[str, npt.NDArray[np.float64]]
+    """Every behaviour characterisation of the task: name -> (G, D)."""
+    result: SimResult
+
+
+def evaluate(
+    simulator: Simulator,
+    genomes: Sequence[Genome],
+    poses: npt.NDArray[np.float64],
+    *,
+    trace: bool = False,
+) -> Evaluation:
+    """Simulate ``genomes`` in the trials ``poses`` (T, R, 3) and score them."""
+    task, params = simulator.task, simulator.params
+    phenotypes = [compile_genome(g) for g in genomes]
+    result = simulator.run(phenotypes, poses, trace=trace)
+    trial_fitness = task.trial_fitness(result, params)
+    return Evaluation(
+        trial_fitness=trial_fitness,
+        fitness=harmonic_mean(trial_fitness),
+        behaviours=task.behaviours(result, params),
+        result=result,
+    )
