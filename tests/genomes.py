@@ -23,16 +23,24 @@ def full_speed(n_inputs: int) -> Genome:
     return constant(n_inputs, BIG, BIG, -BIG)
 
 
-def random_complex(n_inputs: int, rng: np.random.Generator, hidden: int = 4) -> Genome:
+def random_complex(
+    n_inputs: int, rng: np.random.Generator, hidden: int = 4, drive: float | None = None
+) -> Genome:
     """A random genome with hidden tanh nodes, recurrent links and self-loops.
 
     Outputs get random links from inputs; each hidden node reads a few inputs and feeds an
     output; hidden-to-hidden links in both directions create cycles; outputs loop on themselves.
-    The stop output's bias is kept low so the robots mostly move.
+    The stop output's bias is kept low so the robots mostly move; ``drive`` sets the wheel
+    outputs' biases and minus twice it the stop output's (a large one makes robots fast, so they
+    die early in the sharing task).
     """
     n_out = 3
     nodes = io_nodes(n_inputs, n_out, rng.uniform(-1, 1, n_out))
     nodes[n_inputs + 2] = NodeGene(n_inputs + 2, "output", -2.0, "sigmoid")
+    if drive is not None:
+        for k in (0, 1):
+            nodes[n_inputs + k] = NodeGene(n_inputs + k, "output", drive, "sigmoid")
+        nodes[n_inputs + 2] = NodeGene(n_inputs + 2, "output", -2.0 * drive, "sigmoid")
     hidden_ids = [n_inputs + n_out + k for k in range(hidden)]
     nodes += [NodeGene(h, "hidden", float(rng.uniform(-1, 1)), "tanh") for h in hidden_ids]
     pairs: set[tuple[int, int]] = set()

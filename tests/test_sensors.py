@@ -42,7 +42,7 @@ def test_wall_ahead(make_sim) -> None:
 
 
 def test_touching_the_wall_reads_minus_one(make_sim) -> None:
-    inputs = sense(make_sim, "aggregation", [(-1.46, 0.0, math.pi)], FAR_AGG[1:] + [(1.0, 0.0)])
+    inputs = sense(make_sim, "aggregation", [(-1.46, 0.0, math.pi)], [*FAR_AGG[1:], (1.0, 0.0)])
     assert inputs[0, OBSTACLE] == pytest.approx(-1.0, abs=ATOL)
 
 
