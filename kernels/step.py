@@ -8,7 +8,9 @@ bit-identical for any thread count.
 Per step (DESIGN.md §2-4, mirrored by :mod:`swarmtai.sim.reference`):
 
 1. sense: ray-cast proximity rings, count / station / energy / charging inputs;
-2. network: nodes in topological order, recurrent links read the previous step (§5);
+2. network: nodes in topological order, recurrent links read the previous step (§5). Node
+   values are flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this step's and the
+   previous step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity`` (parity = step % 2);
 3. act: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; ``o2 > 0.5`` stops both wheels;
 4. move: exact arc proposal, then the deterministic collision rule;
 5. energy (sharing): station claim/keep/release, drain, charge, death;
@@ -59,11 +61,7 @@ COUNT, ENERGY, CHARGING = 16, 24, 25
 
 @ti.func
 def _ring(
-    values: ti.template(),
-    w: i32,
-    r: i32,
-    cur: i32,
-    slot: i32,
+    dist: ti.template(),
     rays: ti.template(),
     ray0: i32,
     n_rays: i32,
@@ -76,15 +74,16 @@ def _ring(
     cy: f32,
     r_sq: f32,
 ):
-    """Lower the 8 sector distances at ``slot`` by this ring's rays against the disc (c, r)."""
+    """Lower the 8 sector distances ``dist`` (a local vector) by this ring's rays against the
+    disc (c, sqrt(r_sq)). Rays start on the perimeter of the robot at (px, py), heading (c, s)."""
     for k in range(SECTORS * n_rays):
         ca = rays[ray0 + k, 0]
         sa = rays[ray0 + k, 1]
         ux = c * ca - s * sa
         uy = s * ca + c * sa
         d = ray_disc(px + rad * ux, py + rad * uy, ux, uy, cx, cy, r_sq)
-        i = slot + k // n_rays
-        values[w, r, cur, i] = ti.min(values[w, r, cur, i], d)
+        i = k // n_rays
+        dist[i] = ti.min(dist[i], d)
 
 
 @ti.kernel
@@ -108,13 +107,13 @@ def run_worlds(
     bias: ND(dtype=f32, ndim=1),
     act: ND(dtype=i32, ndim=1),
     conn_start: ND(dtype=i32, ndim=1),
-    conn_src: ND(dtype=i32, ndim=1),
+    conn_code: ND(dtype=i32, ndim=1),
     conn_w: ND(dtype=f32, ndim=1),
-    conn_rec: ND(dtype=i32, ndim=1),
     pose: ND(dtype=f32, ndim=3),
     energy: ND(dtype=f64, ndim=2),
     death: ND(dtype=i32, ndim=2),
-    values: ND(dtype=f32, ndim=4),
+    values: ND(dtype=f32, ndim=1),
+    node_stride: i32,
     scratch: ND(dtype=f32, ndim=3),
     samples: ND(dtype=f32, ndim=4),
     stats: ND(dtype=f64, ndim=2),
@@ -164,9 +163,8 @@ def run_worlds(
                 pose[w, r, k] = init_pose[trial, r, k]
             energy[w, r] = emax
             death[w, r] = -1
-            for i in range(values.shape[3]):
-                values[w, r, 0, i] = 0.0
-                values[w, r, 1, i] = 0.0
+            for i in range(node_stride):
+                values[(w * n_robots + r) * node_stride + i] = 0.0
             if ti.static(trace):
                 for k in ti.static(range(3)):
                     tr_pose[w, 0, r, k] = pose[w, r, k]
@@ -184,7 +182,6 @@ def run_worlds(
 
         for t in range(n_steps):
             cur = t % 2
-            prev = 1 - cur
             # ---- 1-3: sense, think, act (from the poses at the start of the step)
             for r in range(n_robots):
                 px = pose[w, r, 0]
@@ -197,19 +194,16 @@ def run_worlds(
                 if death[w, r] < 0:
                     c = ti.cos(th)
                     s = ti.sin(th)
-                    for k in range(SECTORS):
-                        values[w, r, cur, OBS + k] = obs_range
-                        values[w, r, cur, ROB + k] = rob_range
-                        if ti.static(sharing):
-                            values[w, r, cur, STA + k] = sta_range
+                    obs = ti.Vector([obs_range] * SECTORS, dt=f32)
+                    rob = ti.Vector([rob_range] * SECTORS, dt=f32)
                     # walls, only when one is within the obstacle sensor's reach
                     if half - ti.abs(px) < rad + obs_range or half - ti.abs(py) < rad + obs_range:
                         for k in range(SECTORS * n_obs_rays):
                             ux = c * rays[k, 0] - s * rays[k, 1]
                             uy = s * rays[k, 0] + c * rays[k, 1]
                             d = ray_walls(px + rad * ux, py + rad * uy, ux, uy, half)
-                            i = OBS + k // n_obs_rays
-                            values[w, r, cur, i] = ti.min(values[w, r, cur, i], d)
+                            i = k // n_obs_rays
+                            obs[i] = ti.min(obs[i], d)
                     near = 0
                     for j in range(n_robots):
                         if j != r:
@@ -219,31 +213,10 @@ def run_worlds(
                             if d_sq < count_sq:
                                 near += 1
                             if d_sq < obs_reach_sq:
-                                _ring(
-                                    values,
-                                    w,
-                                    r,
-                                    cur,
-                                    OBS,
-                                    rays,
-                                    0,
-                                    n_obs_rays,
-                                    c,
-                                    s,
-                                    px,
-                                    py,
-                                    rad,
-                                    qx,
-                                    qy,
-                                    rad_sq,
-                                )
+                                _ring(obs, rays, 0, n_obs_rays, c, s, px, py, rad, qx, qy, rad_sq)
                             if d_sq < rob_reach_sq:
                                 _ring(
-                                    values,
-                                    w,
-                                    r,
-                                    cur,
-                                    ROB,
+                                    rob,
                                     rays,
                                     rob_ray0,
                                     n_rob_rays,
@@ -256,66 +229,45 @@ def run_worlds(
                                     qy,
                                     rad_sq,
                                 )
+                    # distances -> readings 2 d / range - 1 (DESIGN.md §2)
+                    base = (w * n_robots + r) * node_stride
+                    me = base + cur  # slot of node i in this step: me + 2 i
+                    for k in ti.static(range(SECTORS)):
+                        values[me + 2 * (OBS + k)] = 2.0 * obs[k] / obs_range - 1.0
+                        values[me + 2 * (ROB + k)] = 2.0 * rob[k] / rob_range - 1.0
                     if ti.static(sharing):
+                        sta = ti.Vector([sta_range] * SECTORS, dt=f32)
                         if px * px + py * py < sta_reach * sta_reach:
                             _ring(
-                                values,
-                                w,
-                                r,
-                                cur,
-                                STA,
-                                rays,
-                                sta_ray0,
-                                n_sta_rays,
-                                c,
-                                s,
-                                px,
-                                py,
-                                rad,
-                                0.0,
-                                0.0,
-                                sta_sq,
+                                sta, rays, sta_ray0, n_sta_rays, c, s, px, py, rad, 0.0, 0.0, sta_sq
                             )
-                    # distances -> readings 2 d / range - 1 (DESIGN.md §2)
-                    for k in range(SECTORS):
-                        values[w, r, cur, OBS + k] = (
-                            2.0 * values[w, r, cur, OBS + k] / obs_range - 1.0
-                        )
-                        values[w, r, cur, ROB + k] = (
-                            2.0 * values[w, r, cur, ROB + k] / rob_range - 1.0
-                        )
-                        if ti.static(sharing):
-                            values[w, r, cur, STA + k] = (
-                                2.0 * values[w, r, cur, STA + k] / sta_range - 1.0
-                            )
-                    if ti.static(sharing):
-                        values[w, r, cur, ENERGY] = ti.cast(2.0 * energy[w, r] / emax - 1.0, f32)
-                        values[w, r, cur, CHARGING] = 1.0 if owner == r else -1.0
+                        for k in ti.static(range(SECTORS)):
+                            values[me + 2 * (STA + k)] = 2.0 * sta[k] / sta_range - 1.0
+                        values[me + 2 * ENERGY] = ti.cast(2.0 * energy[w, r] / emax - 1.0, f32)
+                        values[me + 2 * CHARGING] = 1.0 if owner == r else -1.0
                     else:
-                        values[w, r, cur, COUNT] = (
+                        values[me + 2 * COUNT] = (
                             2.0 * ti.cast(near, f32) / ti.cast(n_robots - 1, f32) - 1.0
                         )
-                    # network (§5): topological order, recurrent links read the previous step
+                    # network (§5): topological order; a link's code is 2 * src + recurrent, so
+                    # it reads slot base + code ^ cur: this step's value, or the previous one's
                     for e in range(e0, e1):
                         total = bias[e]
                         for q in range(conn_start[e], conn_start[e + 1]):
-                            buf = cur
-                            if conn_rec[q] != 0:
-                                buf = prev
-                            total = total + conn_w[q] * values[w, r, buf, conn_src[q]]
-                        values[w, r, cur, order[e]] = squash(act[e], total)
+                            total = total + conn_w[q] * values[base + (conn_code[q] ^ cur)]
+                        values[me + 2 * order[e]] = squash(act[e], total)
                     # actuators (§3.1)
-                    o0 = values[w, r, cur, n_inputs]
-                    o1 = values[w, r, cur, n_inputs + 1]
-                    o2 = values[w, r, cur, n_inputs + 2]
+                    o0 = values[me + 2 * n_inputs]
+                    o1 = values[me + 2 * (n_inputs + 1)]
+                    o2 = values[me + 2 * (n_inputs + 2)]
                     if o2 <= 0.5:
                         vl = (2.0 * o0 - 1.0) * vmax
                         vr = (2.0 * o1 - 1.0) * vmax
                     if ti.static(trace):
                         for i in range(n_inputs):
-                            tr_in[w, t, r, i] = values[w, r, cur, i]
+                            tr_in[w, t, r, i] = values[me + 2 * i]
                         for i in ti.static(range(N_OUT)):
-                            tr_out[w, t, r, i] = values[w, r, cur, n_inputs + i]
+                            tr_out[w, t, r, i] = values[me + 2 * (n_inputs + i)]
                 qx, qy, qth = arc_move(px, py, th, vl, vr, wheel_base, dt)
                 scratch[w, r, S_VL] = vl
                 scratch[w, r, S_VR] = vr

@@ -59,7 +59,7 @@ class _Buffers:
         self.pose = np.zeros((worlds, robots, 3), np.float32)
         self.energy = np.zeros((worlds, robots), np.float64)
         self.death = np.zeros((worlds, robots), np.int32)
-        self.values = np.zeros((worlds, robots, 2, nodes), np.float32)
+        self.values = np.zeros(worlds * robots * 2 * nodes, np.float32)
         self.scratch = np.zeros((worlds, robots, 8), np.float32)
         self.sample = np.zeros((worlds, max(samples, 1), robots, 2), np.float32)
         self.stats = np.zeros((worlds, len(STAT_NAMES)), np.float64)
@@ -151,13 +151,13 @@ class TaichiSimulator:
             batch.bias,
             batch.activation,
             batch.conn_start,
-            batch.conn_src,
+            (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
             batch.conn_weight,
-            batch.conn_recurrent,
             buf.pose,
             buf.energy,
             buf.death,
             buf.values,
+            2 * buf.nodes,
             buf.scratch,
             buf.sample,
             buf.stats,
