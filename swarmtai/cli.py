@@ -173,6 +173,39 @@ def bench_sim_command(
     click.echo(json.dumps(result) if as_json else format_sim(result))
 
 
+@bench.command("xor")
+@click.option("--runs", type=click.IntRange(min=1), default=20, show_default=True)
+@click.option("--generations", type=click.IntRange(min=1), default=150, show_default=True)
+@click.option("--population", type=click.IntRange(min=2), default=150, show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True, help="Run r uses seed + r.")
+@click.option(
+    "--swarm-defaults",
+    is_flag=True,
+    help="Use DESIGN.md §5's mutation rates instead of the NEAT paper's XOR setup.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def bench_xor_command(
+    runs: int, generations: int, population: int, seed: int, swarm_defaults: bool, as_json: bool
+) -> None:
+    """NEAT on XOR (no simulator): success rate and generations to solve."""
+    from swarmtai.xor import bench_xor
+
+    result = bench_xor(
+        runs, generations, seed, swarm_defaults=swarm_defaults, population=population
+    )
+    if as_json:
+        click.echo(json.dumps(result))
+        return
+    median = result["median_generations"]
+    mean = result["mean_generations"]
+    click.echo(
+        f"xor ({result['config']}, population {population}): solved "
+        f"{round(result['success_rate'] * runs)}/{runs} within {generations} generations; "
+        f"median {median if median is not None else '-'}, "
+        f"mean {f'{mean:.1f}' if mean is not None else '-'} generations"
+    )
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning user errors into one line and exit code 2."""
     try:

@@ -154,3 +154,33 @@ def test_bench_sim_json(capsys, taichi_cpu) -> None:
             assert taichi > 0
             assert reference > 0
             assert row[prefix + "ratio"] == pytest.approx(taichi / reference)
+
+
+def test_bench_xor_json(capsys) -> None:
+    code, out, err = run_cli(
+        capsys, "bench", "xor", "--runs", "2", "--generations", "150", "--json"
+    )
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["runs"] == 2
+    assert len(result["generations"]) == 2
+    solved = [g for g in result["generations"] if g is not None]
+    assert result["success_rate"] == len(solved) / 2
+    if solved:
+        assert result["median_generations"] == pytest.approx(float(np.median(solved)))
+        assert result["mean_generations"] == pytest.approx(float(np.mean(solved)))
+
+
+def test_neat_never_imports_the_simulator() -> None:
+    """DESIGN.md §1: NEAT is task-agnostic and must run with no Taichi at all."""
+    import subprocess
+    import sys
+
+    banned = "('taichi', 'swarmtai.sim', 'swarmtai.kernels', 'swarmtai.tasks')"
+    code = (
+        "import sys, swarmtai.neat, swarmtai.xor; "
+        f"bad = [m for m in sys.modules if m.startswith({banned})]; "
+        "print(bad); sys.exit(1 if bad else 0)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr

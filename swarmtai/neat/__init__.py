@@ -1,12 +1,17 @@
-"""NEAT's genome model, genome files and phenotype compilation; task-agnostic.
+"""NEAT (Stanley & Miikkulainen 2002), task-agnostic: it never imports the simulator.
 
 - :mod:`~swarmtai.neat.genome` -- node and connection genes, validation, initial genomes;
 - :mod:`~swarmtai.neat.genome_json` -- the ``swarmtai-genome/1`` file format;
-- :mod:`~swarmtai.neat.phenotype` -- recurrent-link detection, topological order, flat batches.
-
-Nothing here imports the simulator.
+- :mod:`~swarmtai.neat.phenotype` -- recurrent links, topological order, flat batches;
+- :mod:`~swarmtai.neat.config` -- the parameters (DESIGN.md §5);
+- :mod:`~swarmtai.neat.innovation` -- historical markings;
+- :mod:`~swarmtai.neat.mutation`, :mod:`~swarmtai.neat.crossover` -- the operators;
+- :mod:`~swarmtai.neat.species` -- compatibility distance, speciation, dynamic threshold;
+- :mod:`~swarmtai.neat.reproduction` -- offspring allocation, tournaments, elitism;
+- :mod:`~swarmtai.neat.population` -- the ask/tell population and its JSON state.
 """
 
+from swarmtai.neat.config import NeatConfig
 from swarmtai.neat.genome import (
     ConnectionGene,
     Genome,
@@ -17,13 +22,17 @@ from swarmtai.neat.genome import (
 )
 from swarmtai.neat.genome_json import genome_from_dict, genome_to_dict, load_genome, save_genome
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, activate, compile_genome, flatten
+from swarmtai.neat.population import GenerationReport, Population
 
 __all__ = [
     "ConnectionGene",
+    "GenerationReport",
     "Genome",
+    "NeatConfig",
     "NodeGene",
     "Phenotype",
     "PhenotypeBatch",
+    "Population",
     "activate",
     "compile_genome",
     "flatten",

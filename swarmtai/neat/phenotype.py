@@ -125,27 +125,31 @@ def activate(
 ) -> npt.NDArray[np.float64]:
     """One network step in NumPy (float64): the node values after feeding ``inputs``.
 
-    ``previous`` holds the node values of the previous step (zeros at the start); the returned
-    (n_nodes,) array is the ``previous`` of the next step. Outputs are
-    ``values[n_inputs:n_inputs + n_outputs]``.
+    ``inputs`` is (..., n_inputs): leading dimensions are independent networks of the same
+    phenotype (e.g. the four XOR cases). ``previous`` holds the node values of the previous step
+    (zeros at the start); the returned (..., n_nodes) array is the ``previous`` of the next
+    step. Outputs are ``values[..., n_inputs:n_inputs + n_outputs]``.
     """
-    prev = np.zeros(phenotype.n_nodes) if previous is None else previous
-    values = np.zeros(phenotype.n_nodes)
-    values[: phenotype.n_inputs] = inputs
+    x = np.asarray(inputs, np.float64)
+    shape = (*x.shape[:-1], phenotype.n_nodes)
+    prev = np.zeros(shape) if previous is None else previous
+    values = np.zeros(shape)
+    values[..., : phenotype.n_inputs] = x
     for e, node in enumerate(phenotype.order):
-        total = phenotype.bias[e]
+        total = np.full(shape[:-1], phenotype.bias[e])
         for c in range(phenotype.conn_start[e], phenotype.conn_start[e + 1]):
             source = prev if phenotype.conn_recurrent[c] else values
-            total += phenotype.conn_weight[c] * source[phenotype.conn_src[c]]
-        values[node] = _squash(phenotype.activation[e], total)
+            total = total + phenotype.conn_weight[c] * source[..., phenotype.conn_src[c]]
+        values[..., node] = _squash(phenotype.activation[e], total)
     return values
 
 
-def _squash(code: int, x: float) -> float:
+def _squash(code: int, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Logistic sigmoid for outputs, tanh for hidden nodes (DESIGN.md §5)."""
     if code == TANH:
-        return float(np.tanh(x))
-    return float(1.0 / (1.0 + np.exp(-x)))
+        return np.tanh(x)
+    with np.errstate(over="ignore"):
+        return 1.0 / (1.0 + np.exp(-x))
 
 
 @dataclass(frozen=True)
