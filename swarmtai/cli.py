@@ -128,6 +128,120 @@ def _write_trace(path: Path, trace: Any) -> None:
         raise SwarmtaiError(f"cannot write trace {path}: {exc.strerror}") from exc
 
 
+@cli.command()
+@click.option("--preset", help="A preset of experiments.toml (see `swarmtai presets`).")
+@click.option("--resume", "resume_dir", type=click.Path(path_type=Path), help="Continue this run.")
+@click.option("--seed", type=click.IntRange(min=0), help="Shortcut for --set run.seed=N.")
+@click.option("--generations", type=click.IntRange(min=1), help="Shortcut for run.generations.")
+@click.option("--population", type=click.IntRange(min=2), help="Shortcut for neat.population.")
+@click.option("--trials", type=click.IntRange(min=1), help="Shortcut for run.trials.")
+@click.option(
+    "--out", type=click.Path(path_type=Path), help="Run directory (default runs/PRESET-sSEED)."
+)
+@click.option(
+    "--set", "overrides", multiple=True, metavar="SECTION.KEY=VALUE", help="Override any value."
+)
+@click.option("--overwrite", is_flag=True, help="Replace an existing run directory.")
+@click.option("--quiet", is_flag=True, help="No progress line.")
+@ARCH
+def evolve(
+    preset: str | None,
+    resume_dir: Path | None,
+    seed: int | None,
+    generations: int | None,
+    population: int | None,
+    trials: int | None,
+    out: Path | None,
+    overrides: tuple[str, ...],
+    overwrite: bool,
+    quiet: bool,
+    arch: str,
+) -> None:
+    """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
+    import shutil
+
+    from swarmtai.config import Config, build_config
+    from swarmtai.evolve import evolve as run_evolution
+    from swarmtai.observers import make_observers
+    from swarmtai.runs import read_checkpoint, read_config_file
+
+    if (preset is None) == (resume_dir is None):
+        raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
+    if resume_dir is not None:
+        given = [
+            o
+            for o, v in (
+                ("--seed", seed),
+                ("--generations", generations),
+                ("--population", population),
+                ("--trials", trials),
+                ("--out", out),
+                ("--set", overrides or None),
+            )
+            if v is not None
+        ]
+        if given:
+            raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
+        run_dir = resume_dir
+        config = Config.from_dict(read_config_file(run_dir))
+        checkpoint = read_checkpoint(run_dir)
+        if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
+            click.echo(f"{run_dir} is complete ({config.run.generations} generations)")
+            return
+    else:
+        assert preset is not None
+        shortcuts = {
+            "run.seed": seed,
+            "run.generations": generations,
+            "neat.population": population,
+            "run.trials": trials,
+        }
+        config = build_config(preset, overrides, shortcuts)
+        run_dir = out or Path("runs") / f"{preset}-s{config.run.seed}"
+        if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
+            if not overwrite:
+                raise SwarmtaiError(
+                    f"{run_dir} exists; continue it with --resume {run_dir} "
+                    "or replace it with --overwrite"
+                )
+            shutil.rmtree(run_dir) if run_dir.is_dir() else run_dir.unlink()
+        run_dir.mkdir(parents=True, exist_ok=True)
+    observers = make_observers(config, run_dir, progress=not quiet)
+    try:
+        summary = run_evolution(
+            config, run_dir, arch=arch, resume=resume_dir is not None, observers=observers
+        )
+    except KeyboardInterrupt:
+        from swarmtai.runs import read_records
+
+        done = len(read_records(run_dir))
+        click.echo(
+            f"\ninterrupted: {run_dir} holds {done} finished generations; "
+            f"continue with: swarmtai evolve --resume {run_dir}",
+            err=True,
+        )
+        sys.exit(130)
+    best = summary.best_so_far
+    click.echo(
+        f"run written to {run_dir}: {summary.generations} generations, best post-evaluated "
+        f"fitness {best:.4f}"
+        if best is not None
+        else f"run written to {run_dir}"
+    )
+
+
+@cli.command()
+def presets() -> None:
+    """List the presets of experiments.toml with a one-line description."""
+    from swarmtai.config import experiments_path, preset_summaries
+
+    rows = preset_summaries()
+    width = max(len(name) for name, _ in rows)
+    for name, description in rows:
+        click.echo(f"{name:<{width}}  {description}")
+    click.echo(f"({experiments_path()})")
+
+
 @cli.group()
 def bench() -> None:
     """Benchmarks (throughput, never asserted in tests)."""

@@ -59,8 +59,18 @@ def evaluate(
     trace: bool = False,
 ) -> Evaluation:
     """Simulate ``genomes`` in the trials ``poses`` (T, R, 3) and score them."""
+    return evaluate_phenotypes(simulator, [compile_genome(g) for g in genomes], poses, trace=trace)
+
+
+def evaluate_phenotypes(
+    simulator: Simulator,
+    phenotypes: Sequence[Phenotype],
+    poses: npt.NDArray[np.float64],
+    *,
+    trace: bool = False,
+) -> Evaluation:
+    """:func:`evaluate` for phenotypes compiled already."""
     task, params = simulator.task, simulator.params
-    phenotypes = [compile_genome(g) for g in genomes]
     result = simulator.run(phenotypes, poses, trace=trace)
     trial_fitness = task.trial_fitness(result, params)
     return Evaluation(

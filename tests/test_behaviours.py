@@ -1,4 +1,4 @@
-"""Fitness and behaviour characterisations (paper Eq. 1-4, 6-8) and the harmonic mean."""
+"""Fitness and behaviour characterisations (paper Eq. 2-8) and the harmonic mean."""
 
 from __future__ import annotations
 
@@ -41,7 +41,7 @@ GRID = [(-1.0, -1.0), (-0.5, -1.0), (0.0, -1.0), (0.5, -1.0), (1.0, -1.0), (-1.0
 
 def test_still_robots_half_a_metre_apart(make_sim) -> None:
     """7 stopped robots, every pair >= 0.5 m apart: every sample has 7 clusters, b_cl = 1;
-    b_cm and F_a follow from the fixed positions (Eq. 1-4)."""
+    b_cm and F_a follow from the fixed positions (Eq. 2-5)."""
     sim = make_sim("aggregation")
     poses = np.array([[[x, y, 0.0] for x, y in GRID]])
     result = sim.run([compile_genome(always_stop(17))], poses)

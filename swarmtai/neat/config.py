@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 from swarmtai.errors import SwarmtaiError
+from swarmtai.typed import section_from_dict, section_to_dict
 
 
 @dataclass(frozen=True)
@@ -82,23 +83,9 @@ class NeatConfig:
                 raise SwarmtaiError(f"neat.{name} is out of range: {getattr(self, name)!r}")
 
     def to_dict(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
+        return section_to_dict(self)
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> NeatConfig:
         """Build from a mapping; unknown keys and wrong types are errors naming the key."""
-        known = {f.name: f for f in fields(cls)}
-        for key, value in values.items():
-            if key not in known:
-                raise SwarmtaiError(f"unknown key neat.{key}")
-            default = getattr(cls(), key)
-            if isinstance(default, bool) != isinstance(value, bool) or not isinstance(
-                value, (int, float) if isinstance(default, float) else type(default)
-            ):
-                raise SwarmtaiError(
-                    f"neat.{key} must be {type(default).__name__}, got {type(value).__name__}"
-                )
-        converted = {
-            k: float(v) if isinstance(getattr(cls(), k), float) else v for k, v in values.items()
-        }
-        return cls(**converted)
+        return section_from_dict(cls, values, "neat")

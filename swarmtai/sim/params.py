@@ -48,15 +48,56 @@ class SimParams:
     """A robot may begin charging only if it moved less than 2.5 mm in the step, and keeps
     charging while it stays within 2.5 mm of where it began (original code)."""
     cluster_distance: float = 0.25
-    """Two robots closer than this are in the same cluster (b_cl, Eq. 2)."""
+    """Two robots closer than this are in the same cluster (b_cl, Eq. 4)."""
     wall_margin: float = 0.1
     """Random start positions keep centres this far from the walls (§3.1)."""
     min_separation: float = 0.5
     """Random start positions keep robots (and the station) this far apart (§3.1)."""
 
+    def __post_init__(self) -> None:
+        from swarmtai.errors import SwarmtaiError
+
+        positive = [
+            "arena_half",
+            "robot_radius",
+            "wheel_base",
+            "max_speed",
+            "dt",
+            "steps",
+            "sample_every",
+            "obstacle_range",
+            "obstacle_rays",
+            "robot_range",
+            "robot_rays",
+            "count_range",
+            "station_range",
+            "station_rays",
+            "station_radius",
+            "energy_max",
+            "cluster_distance",
+        ]
+        non_negative = [
+            "drain_idle",
+            "drain_motor",
+            "charge_rate",
+            "charge_tolerance",
+            "wall_margin",
+            "min_separation",
+        ]
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise SwarmtaiError(f"sim.{name} must be positive, got {getattr(self, name)!r}")
+        for name in non_negative:
+            if not getattr(self, name) >= 0:
+                raise SwarmtaiError(f"sim.{name} must be >= 0, got {getattr(self, name)!r}")
+        if not self.robot_radius <= self.wall_margin < self.arena_half:
+            raise SwarmtaiError(
+                "sim.wall_margin must lie between the robot radius and the arena's half width"
+            )
+
     @property
     def d_max(self) -> float:
-        """Half the arena diagonal, the normaliser of every distance (§3.2, Eq. 1)."""
+        """Half the arena diagonal, the normaliser of every distance (§3.2, Eq. 2)."""
         return math.hypot(self.arena_half, self.arena_half)
 
     @property

@@ -1,7 +1,7 @@
 """The aggregation task (paper §3): 7 robots must form a single cluster.
 
-Fitness F_a (Eq. 1) and the behaviour characterisations b_cm (Eq. 2), b_cl (Eq. 3) and
-b_cmcl (Eq. 4), computed from the positions the simulator samples every 5 s.
+Fitness F_a (Eq. 2) and the behaviour characterisations b_cm (Eq. 3), b_cl (Eq. 4) and
+b_cmcl (Eq. 5), computed from the positions the simulator samples every 5 s.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ def cluster_counts(positions: npt.NDArray[np.float64], distance: float) -> npt.N
     """(..., R, 2) -> (...) number of clusters: single linkage, robots closer than ``distance``.
 
     Two robots belong to the same cluster if they are closer than their sensor range (§3.2,
-    Eq. 3). Connected components come from the transitive closure of the adjacency matrix
+    Eq. 4). Connected components come from the transitive closure of the adjacency matrix
     (repeated boolean squaring); a robot starts a new cluster when no lower-index robot reaches it.
     """
     delta = positions[..., :, None, :] - positions[..., None, :, :]
@@ -51,14 +51,14 @@ class Aggregation:
     behaviour_names: tuple[str, ...] = ("cm", "cl", "cmcl")
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
-        """F_a = (1/N) sum_i (1 - |R_T - r_{i,T}| / d_max), Eq. 1 (§3.2). (G, T)."""
+        """F_a = (1/N) sum_i (1 - |R_T - r_{i,T}| / d_max), Eq. 2 (§3.2). (G, T)."""
         final = result.final_pose[..., :2]
         return np.mean(1.0 - centre_distances(final) / params.d_max, axis=-1)
 
     def behaviours(
         self, result: SimResult, params: SimParams
     ) -> dict[str, npt.NDArray[np.float64]]:
-        """b_cm (Eq. 2), b_cl (Eq. 3), b_cmcl (Eq. 4), element-wise means over trials (§3.2)."""
+        """b_cm (Eq. 3), b_cl (Eq. 4), b_cmcl (Eq. 5), element-wise means over trials (§3.2)."""
         samples = result.samples  # (G, T, S, R, 2)
         cm = centre_distances(samples).mean(axis=-1) / params.d_max
         cl = cluster_counts(samples, params.cluster_distance) / samples.shape[-2]

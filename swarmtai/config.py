@@ -1,0 +1,264 @@
+"""Run configuration: typed, frozen sections, presets from experiments.toml, overrides.
+
+A configuration has five sections:
+
+- ``run`` -- task, generations, trials, post-evaluation trials, seed;
+- ``neat`` -- :class:`swarmtai.neat.config.NeatConfig` (DESIGN.md §5);
+- ``search`` -- the scoring mode and its parameters (DESIGN.md §5);
+- ``sim`` -- :class:`swarmtai.sim.params.SimParams` (robots, sensors, energy; DESIGN.md §2-4);
+- ``log`` -- rerun recording and progress output.
+
+Presets live in ``experiments.toml`` (see :func:`experiments_path`): each is a table with an
+optional ``inherit`` (another preset), ``description``, ``abstract`` (a base that is not
+listed) and the sections above. Unknown sections or keys, wrong types and out-of-range values
+are errors naming the key.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from swarmtai.errors import SwarmtaiError
+from swarmtai.neat.config import NeatConfig
+from swarmtai.search.scoring import MODES
+from swarmtai.sim.params import SimParams
+from swarmtai.typed import section_from_dict, section_to_dict
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+TASK_BEHAVIOURS = {"aggregation": ("cm", "cl", "cmcl"), "sharing": ("simple", "extra")}
+
+
+@dataclass(frozen=True)
+class RunSection:
+    """What to run: task, budget, seed (paper §3.1-3.2, §4.1-4.2)."""
+
+    task: str = "sharing"
+    generations: int = 400
+    trials: int = 10
+    post_trials: int = 100
+    """The generation's highest-fitness individual is re-evaluated in this many fresh trials."""
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.task not in TASK_BEHAVIOURS:
+            raise SwarmtaiError(
+                f"run.task must be one of {', '.join(TASK_BEHAVIOURS)}, got {self.task!r}"
+            )
+        for name in ("generations", "trials", "post_trials"):
+            if getattr(self, name) < 1:
+                raise SwarmtaiError(f"run.{name} must be >= 1, got {getattr(self, name)}")
+        if self.seed < 0:
+            raise SwarmtaiError(f"run.seed must be >= 0, got {self.seed}")
+
+
+@dataclass(frozen=True)
+class SearchSection:
+    """What NEAT selects on (DESIGN.md §5)."""
+
+    mode: str = "fitness"
+    behaviour: str = "simple"
+    """The behaviour characterisation novelty is computed on (cm, cl, cmcl / simple, extra)."""
+    k: int = 15
+    archive_probability: float = 0.02
+    pmcns_percentile: float = 0.5
+    pmcns_smoothing: float = 0.25
+    rho: float = 0.75
+    knn: str = "auto"
+    """auto (BallTree below 20 dimensions, brute force from 20 up), balltree or brute."""
+
+    def __post_init__(self) -> None:
+        if self.mode not in MODES:
+            raise SwarmtaiError(f"search.mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        if self.knn not in ("auto", "balltree", "brute"):
+            raise SwarmtaiError(f"search.knn must be auto, balltree or brute, got {self.knn!r}")
+        if self.k < 1:
+            raise SwarmtaiError(f"search.k must be >= 1, got {self.k}")
+        for name in ("archive_probability", "pmcns_percentile", "pmcns_smoothing", "rho"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise SwarmtaiError(f"search.{name} must lie in [0, 1], got {getattr(self, name)}")
+
+
+@dataclass(frozen=True)
+class LogSection:
+    """Observers of the loop."""
+
+    rerun: bool = True
+    """Write run.rrd (skipped with a note when rerun-sdk is not installed)."""
+    trajectories_every: int = 10
+    """Log the best genome's trajectories (one trial) every this many generations (0: never)."""
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        if self.trajectories_every < 0:
+            raise SwarmtaiError(
+                f"log.trajectories_every must be >= 0, got {self.trajectories_every}"
+            )
+
+
+SECTIONS: dict[str, type] = {
+    "run": RunSection,
+    "neat": NeatConfig,
+    "search": SearchSection,
+    "sim": SimParams,
+    "log": LogSection,
+}
+
+
+@dataclass(frozen=True)
+class Config:
+    """A resolved run configuration."""
+
+    preset: str = ""
+    description: str = ""
+    run: RunSection = field(default_factory=RunSection)
+    neat: NeatConfig = field(default_factory=NeatConfig)
+    search: SearchSection = field(default_factory=SearchSection)
+    sim: SimParams = field(default_factory=SimParams)
+    log: LogSection = field(default_factory=LogSection)
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"preset": self.preset, "description": self.description}
+        for name in SECTIONS:
+            out[name] = section_to_dict(getattr(self, name))
+        return out
+
+    @classmethod
+    def from_dict(cls, obj: Mapping[str, Any]) -> Config:
+        """Build and check a configuration from plain data (a preset or config.toml)."""
+        unknown = sorted(set(obj) - {*SECTIONS, "preset", "description"})
+        if unknown:
+            raise SwarmtaiError(f"unknown section [{unknown[0]}]")
+        sections = {
+            name: section_from_dict(kind, obj.get(name, {}), name)
+            for name, kind in SECTIONS.items()
+        }
+        config = cls(
+            preset=str(obj.get("preset", "")),
+            description=str(obj.get("description", "")),
+            **sections,
+        )
+        allowed = TASK_BEHAVIOURS[config.run.task]
+        if config.search.behaviour not in allowed:
+            raise SwarmtaiError(
+                f"search.behaviour must be one of {', '.join(allowed)} for the {config.run.task} "
+                f"task, got {config.search.behaviour!r}"
+            )
+        return config
+
+
+def experiments_path() -> Path:
+    """experiments.toml: ``$SWARMTAI_EXPERIMENTS``, else one in the working directory, else the
+    project's own (beside the package)."""
+    env = os.environ.get("SWARMTAI_EXPERIMENTS")
+    if env:
+        return Path(env)
+    local = Path.cwd() / "experiments.toml"
+    if local.is_file():
+        return local
+    return Path(__file__).resolve().parent.parent / "experiments.toml"
+
+
+def load_presets(path: Path | None = None) -> dict[str, dict[str, Any]]:
+    """The raw preset tables of experiments.toml."""
+    path = path or experiments_path()
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except OSError as exc:
+        raise SwarmtaiError(f"cannot read presets file {path}: {exc.strerror}") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise SwarmtaiError(f"{path}: not valid TOML ({exc})") from exc
+    for name, table in data.items():
+        if not isinstance(table, dict):
+            raise SwarmtaiError(f"{path}: preset '{name}' must be a table")
+    return data
+
+
+def _merge(base: dict[str, Any], top: Mapping[str, Any]) -> dict[str, Any]:
+    out = copy.deepcopy(base)
+    for key, value in top.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def resolve_preset(name: str, presets: Mapping[str, Mapping[str, Any]]) -> dict[str, Any]:
+    """The preset's table with its ``inherit`` chain applied (base first)."""
+    chain: list[str] = []
+    current: str | None = name
+    while current is not None:
+        if current not in presets:
+            known = ", ".join(sorted(p for p, t in presets.items() if not t.get("abstract")))
+            if current == name:
+                raise SwarmtaiError(f"unknown preset '{name}' (known: {known})")
+            raise SwarmtaiError(f"preset '{chain[-1]}' inherits unknown preset '{current}'")
+        if current in chain:
+            raise SwarmtaiError(f"presets inherit in a cycle: {' -> '.join([*chain, current])}")
+        chain.append(current)
+        parent = presets[current].get("inherit")
+        if parent is not None and not isinstance(parent, str):
+            raise SwarmtaiError(f"preset '{current}': inherit must be a preset name")
+        current = parent
+    merged: dict[str, Any] = {}
+    for link in reversed(chain):
+        merged = _merge(merged, presets[link])
+    merged.pop("inherit", None)
+    merged.pop("abstract", None)
+    merged["preset"] = name
+    return merged
+
+
+def parse_override(item: str) -> tuple[str, str, Any]:
+    """``section.key=value`` -> (section, key, value); the value is read as TOML (so
+    ``0.5``, ``true``, ``"text"``), and a bare word that is not TOML is taken as a string."""
+    if "=" not in item or "." not in item.split("=", 1)[0]:
+        raise SwarmtaiError(f"override '{item}' must look like section.key=value")
+    target, raw = item.split("=", 1)
+    section, key = target.strip().split(".", 1)
+    if section not in SECTIONS:
+        raise SwarmtaiError(f"override '{item}': unknown section [{section}]")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return section, key.strip(), value
+
+
+def build_config(
+    preset: str,
+    overrides: Sequence[str] = (),
+    shortcuts: Mapping[str, Any] | None = None,
+    presets_file: Path | None = None,
+) -> Config:
+    """Resolve a preset, apply ``--set`` overrides and shortcut options, and check it all."""
+    data = resolve_preset(preset, load_presets(presets_file))
+    for item in overrides:
+        section, key, value = parse_override(item)
+        data.setdefault(section, {})[key] = value
+    for target, value in (shortcuts or {}).items():
+        if value is not None:
+            section, key = target.split(".")
+            data.setdefault(section, {})[key] = value
+    return Config.from_dict(data)
+
+
+def preset_summaries(presets_file: Path | None = None) -> list[tuple[str, str]]:
+    """(name, description) of every listed (non-abstract) preset, in file order."""
+    presets = load_presets(presets_file)
+    return [
+        (name, str(resolve_preset(name, presets).get("description", "")))
+        for name, table in presets.items()
+        if not table.get("abstract")
+    ]

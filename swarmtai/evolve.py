@@ -1,0 +1,288 @@
+"""The evolution loop: the one module that joins NEAT, scoring and the simulator.
+
+One generation g (paper §3.2, §4.2, §6; DESIGN.md §5):
+
+1. ask NEAT for the population and compile it;
+2. evaluate every genome in ``run.trials`` trials in one batched simulator call, with trial
+   placements drawn from ``default_rng([seed, g, 0])`` (the same for every genome);
+3. score (fitness, random, novelty, PMCNS or scalarization) and tell NEAT;
+4. post-evaluate the generation's highest-fitness individual in ``run.post_trials`` fresh trials
+   (placements from ``default_rng([seed, g, 1])``); its harmonic mean is ``post_fitness`` and the
+   running maximum ``best_so_far``;
+5. hand the generation to the observers (rerun, progress), write its files and the checkpoint.
+
+NEAT draws from ``default_rng([seed, 0])`` and the scoring modes (random scores, archive
+additions) from ``default_rng([seed, 1])``; both generators' states are checkpointed, so a
+resumed run continues exactly as if it had never stopped.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.config import Config
+from swarmtai.errors import SwarmtaiError
+from swarmtai.evaluation import evaluate_phenotypes
+from swarmtai.fileio import write_text_atomic
+from swarmtai.neat.genome import Genome
+from swarmtai.neat.phenotype import compile_genome
+from swarmtai.neat.population import Population
+from swarmtai.runs import (
+    CHECKPOINT_FORMAT,
+    CONFIG,
+    RunWriter,
+    discard_after,
+    population_path,
+    read_checkpoint,
+    read_npz,
+    read_records,
+)
+from swarmtai.search.novelty import Archive
+from swarmtai.search.scoring import NOVELTY_MODES, Scorer
+from swarmtai.tasks import TASKS
+from swarmtai.tasks.placement import random_poses
+
+
+@dataclass
+class GenerationData:
+    """What observers receive for one generation."""
+
+    record: dict[str, Any]
+    fitness: npt.NDArray[np.float64]
+    scores: npt.NDArray[np.float64]
+    behaviours: dict[str, npt.NDArray[np.float64]]
+    best_genome: Genome | None = None
+    trajectory: npt.NDArray[np.float32] | None = None
+    """(steps + 1, robots, 3) poses of the best genome in one trial, every few generations."""
+
+
+@dataclass
+class RunInfo:
+    """What observers receive when the loop starts."""
+
+    config: Config
+    run_dir: Path
+    start_generation: int
+    history: list[GenerationData] = field(default_factory=list)
+    """Generations finished before a resume (records and behaviours, no trajectories)."""
+
+
+class Observer(Protocol):
+    """An observer of the loop (rerun recording, progress bar); the loop never depends on one."""
+
+    wants_trajectories: bool
+
+    def start(self, info: RunInfo) -> None:
+        """Called once before the first generation (after resuming, with the history)."""
+
+    def generation(self, data: GenerationData) -> None:
+        """Called for every finished generation, before its files are written."""
+
+    def finish(self, summary: Summary) -> None:
+        """Called once when the last generation is done."""
+
+
+@dataclass(frozen=True)
+class Summary:
+    run_dir: Path
+    generations: int
+    best_so_far: float | None
+    last: dict[str, Any] | None
+
+
+class PhaseTimer:
+    """Wall time per phase of a generation: ``lap(phase)`` charges the time since the last lap."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+        self.clock = time.perf_counter()
+
+    def lap(self, phase: str) -> None:
+        now = time.perf_counter()
+        self.seconds[phase] = self.seconds.get(phase, 0.0) + now - self.clock
+        self.clock = now
+
+
+def seed_rng(seed: int, *stream: int) -> np.random.Generator:
+    return np.random.default_rng([seed, *stream])
+
+
+def write_config(run_dir: Path, config: Config) -> None:
+    import tomli_w
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(run_dir / CONFIG, tomli_w.dumps(config.to_dict()))
+
+
+def _history(
+    run_dir: Path, records: list[dict[str, Any]], names: Sequence[str]
+) -> list[GenerationData]:
+    out = []
+    for record in records:
+        pop = read_npz(population_path(run_dir, record["generation"]))
+        out.append(
+            GenerationData(
+                record=record,
+                fitness=pop["fitness"],
+                scores=pop["score"],
+                behaviours={n: pop[f"behaviour_{n}"] for n in names},
+            )
+        )
+    return out
+
+
+def evolve(
+    config: Config,
+    run_dir: Path,
+    *,
+    arch: str = "cpu",
+    resume: bool = False,
+    observers: Sequence[Observer] = (),
+) -> Summary:
+    """Run (or resume) the evolution described by ``config`` in ``run_dir``."""
+    from swarmtai.sim.taichi_sim import TaichiSimulator
+
+    seed = config.run.seed
+    task = TASKS[config.run.task]()
+    checkpoint = read_checkpoint(run_dir) if resume else None
+    if not resume:
+        write_config(run_dir, config)
+    start = 0 if checkpoint is None else int(checkpoint["generation"]) + 1
+    discard_after(run_dir, start - 1)
+    simulator = TaichiSimulator(task, config.sim, arch=arch)
+    s = config.search
+    scorer = Scorer(
+        s.mode, s.k, s.archive_probability, s.pmcns_percentile, s.pmcns_smoothing, s.rho, s.knn
+    )
+    if checkpoint is None:
+        population = Population(task.n_inputs, task.n_outputs, config.neat, seed_rng(seed, 0))
+        scoring_rng = seed_rng(seed, 1)
+        best_so_far: float | None = None
+        evaluations = 0
+    else:
+        population = Population.from_dict(checkpoint["population"])
+        scoring_rng = np.random.default_rng()
+        try:
+            scoring_rng.bit_generator.state = checkpoint["scoring_rng"]
+        except (TypeError, ValueError, KeyError) as exc:
+            raise SwarmtaiError(f"corrupt checkpoint in {run_dir}: bad generator state") from exc
+        scorer.mc = float(checkpoint["mc"])
+        best_so_far = checkpoint["best_so_far"]
+        evaluations = int(checkpoint["evaluations"])
+        if s.mode in NOVELTY_MODES and checkpoint["archive_size"] > 0:
+            stored = read_npz(run_dir / "archive.npz")
+            scorer.archive = Archive(
+                stored["behaviours"].shape[1], stored["behaviours"], stored["generation"]
+            )
+            scorer.archive.truncate(int(checkpoint["archive_size"]))
+    info = RunInfo(
+        config, run_dir, start, _history(run_dir, read_records(run_dir), task.behaviour_names)
+    )
+    for obs in observers:
+        obs.start(info)
+    writer = RunWriter(run_dir)
+    record: dict[str, Any] | None = info.history[-1].record if info.history else None
+    wants_trajectories = any(o.wants_trajectories for o in observers)
+    for g in range(start, config.run.generations):
+        timer = PhaseTimer()
+        seconds, lap = timer.seconds, timer.lap
+
+        genomes = population.ask()
+        lap("neat")
+        phenotypes = [compile_genome(genome) for genome in genomes]
+        lap("compile")
+        poses = random_poses(
+            config.run.trials,
+            task.n_robots,
+            config.sim,
+            seed_rng(seed, g, 0),
+            avoid_station=task.sharing,
+        )
+        ev = evaluate_phenotypes(simulator, phenotypes, poses)
+        lap("simulation")
+        behaviour = ev.behaviours[s.behaviour]
+        scores = scorer.score(ev.fitness, behaviour, g, scoring_rng)
+        lap("novelty")
+        best = int(np.argmax(ev.fitness))
+        post_poses = random_poses(
+            config.run.post_trials,
+            task.n_robots,
+            config.sim,
+            seed_rng(seed, g, 1),
+            avoid_station=task.sharing,
+        )
+        post = float(evaluate_phenotypes(simulator, [phenotypes[best]], post_poses).fitness[0])
+        best_so_far = post if best_so_far is None else max(best_so_far, post)
+        lap("post_evaluation")
+        report = population.tell(scores)
+        lap("neat")
+        evaluations += len(genomes)
+        complexity = np.array([genome.complexity for genome in genomes])
+        trajectory = None
+        if (
+            wants_trajectories
+            and config.log.trajectories_every
+            and (g % config.log.trajectories_every == 0 or g == config.run.generations - 1)
+        ):
+            start_pose = random_poses(
+                1, task.n_robots, config.sim, seed_rng(seed, g, 2), avoid_station=task.sharing
+            )
+            traced = simulator.run([phenotypes[best]], start_pose, trace=True).trace
+            assert traced is not None
+            trajectory = traced.pose[0, 0]
+        record = {
+            "generation": g,
+            "best_fitness": float(ev.fitness[best]),
+            "mean_fitness": float(ev.fitness.mean()),
+            "post_fitness": post,
+            "best_so_far": best_so_far,
+            "mc": scorer.mc if s.mode == "pmcns" else None,
+            "archive_size": len(scorer.archive) if scorer.archive is not None else 0,
+            "species": report.species,
+            "best_complexity": int(complexity[best]),
+            "min_complexity": int(complexity.min()),
+            "evaluations": evaluations,
+            "seconds": seconds,
+        }
+        data = GenerationData(record, ev.fitness, scores, ev.behaviours, genomes[best], trajectory)
+        for obs in observers:
+            obs.generation(data)
+        lap("logging")
+        pop_arrays: dict[str, npt.NDArray[Any]] = {
+            "fitness": ev.fitness,
+            "score": np.asarray(scores, np.float64),
+            "complexity": complexity.astype(np.int64),
+        }
+        pop_arrays.update({f"behaviour_{n}": b for n, b in ev.behaviours.items()})
+        archive = None
+        if scorer.archive is not None:
+            archive = (scorer.archive.behaviours, scorer.archive.generations)
+        seconds["total"] = sum(seconds.values())
+        writer.write_generation(
+            g,
+            record,
+            pop_arrays,
+            genomes[best],
+            archive,
+            {
+                "format": CHECKPOINT_FORMAT,
+                "generation": g,
+                "population": population.to_dict(),
+                "scoring_rng": scoring_rng.bit_generator.state,
+                "mc": scorer.mc,
+                "archive_size": record["archive_size"],
+                "best_so_far": best_so_far,
+                "evaluations": evaluations,
+            },
+        )
+    summary = Summary(run_dir, config.run.generations, best_so_far, record)
+    for obs in observers:
+        obs.finish(summary)
+    return summary

@@ -1,0 +1,102 @@
+"""Novelty: sparseness in behaviour space (paper Eq. 1, after Lehman & Stanley 2011).
+
+The novelty of an individual is the mean Euclidean distance to its k = 15 nearest neighbours in
+(the population without itself) united with the archive of earlier behaviours. The archive is
+unbounded; each evaluated individual joins it with probability 0.02 (paper §3.2).
+
+Nearest neighbours come from scikit-learn: a BallTree in low dimensions, brute force from
+``BRUTE_FROM_DIMENSION`` up, where it is measurably faster (STACK_NOTES.md: at 50-100
+dimensions brute force takes 17-23 ms against 125-360 ms for the tree). Both return the same
+distances, so the choice never changes a score.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+BRUTE_FROM_DIMENSION = 20
+
+
+def novelty(
+    behaviours: npt.NDArray[np.float64],
+    archive: npt.NDArray[np.float64],
+    k: int,
+    method: str = "auto",
+) -> npt.NDArray[np.float64]:
+    """(P,) novelty of each of the P behaviours (P, D) against the others and ``archive`` (A, D).
+
+    Each individual's own point is excluded once; other individuals or archive entries with the
+    same behaviour count as neighbours at distance 0. With fewer than k other points, the mean
+    runs over all of them.
+    """
+    from sklearn.neighbors import BallTree, NearestNeighbors  # ~1.3 s import: lazily
+
+    population = np.asarray(behaviours, np.float64)
+    points = np.concatenate(
+        [population, np.asarray(archive, np.float64).reshape(-1, population.shape[1])]
+    )
+    n_others = points.shape[0] - 1
+    if n_others < 1:
+        return np.zeros(population.shape[0])
+    neighbours = min(k, n_others) + 1
+    if method == "auto":
+        method = "brute" if population.shape[1] >= BRUTE_FROM_DIMENSION else "balltree"
+    if method == "balltree":
+        dist, idx = BallTree(points).query(population, k=neighbours)
+    elif method == "brute":
+        dist, idx = (
+            NearestNeighbors(n_neighbors=neighbours, algorithm="brute")
+            .fit(points)
+            .kneighbors(population)
+        )
+    else:
+        raise ValueError(f"unknown k-NN method {method!r}")
+    scores = np.empty(population.shape[0])
+    for i in range(population.shape[0]):
+        own = np.nonzero(idx[i] == i)[0]
+        # drop the individual itself; if ties at distance 0 hid it, drop the farthest instead
+        keep = np.delete(dist[i], own[0] if own.size else neighbours - 1)
+        scores[i] = keep.mean()
+    return scores
+
+
+@dataclass
+class Archive:
+    """The novelty archive: behaviours and the generation each entered."""
+
+    dimension: int
+    behaviours: npt.NDArray[np.float64] = field(default=None)  # type: ignore[assignment]
+    generations: npt.NDArray[np.int64] = field(default=None)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.behaviours is None:
+            self.behaviours = np.zeros((0, self.dimension))
+        if self.generations is None:
+            self.generations = np.zeros(0, np.int64)
+
+    def __len__(self) -> int:
+        return int(self.behaviours.shape[0])
+
+    def add(
+        self,
+        behaviours: npt.NDArray[np.float64],
+        generation: int,
+        probability: float,
+        rng: np.random.Generator,
+    ) -> int:
+        """Add each behaviour with ``probability`` (one draw per individual, in order); return
+        how many joined."""
+        chosen = rng.random(behaviours.shape[0]) < probability
+        self.behaviours = np.concatenate([self.behaviours, behaviours[chosen]])
+        self.generations = np.concatenate(
+            [self.generations, np.full(int(chosen.sum()), generation, np.int64)]
+        )
+        return int(chosen.sum())
+
+    def truncate(self, size: int) -> None:
+        """Keep the first ``size`` entries (used when resuming from a checkpoint)."""
+        self.behaviours = self.behaviours[:size]
+        self.generations = self.generations[:size]

@@ -1,0 +1,96 @@
+"""Scoring modes: what NEAT selects on (DESIGN.md §5). Task fitness is always computed too.
+
+| mode          | score |
+|---------------|-------|
+| fitness       | the combined task fitness |
+| random        | U(0, 1) per individual (the paper's random-evolution baseline, §3.2) |
+| novelty       | novelty against population and archive (Eq. 1) |
+| pmcns         | novelty if fitness >= mc_g, else 0 (Eq. 9-10, §6.1) |
+| scalarization | (1 - rho) fit_n + rho nov_n, min-max normalised per population (Eq. 11-12) |
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.search.novelty import Archive, novelty
+
+MODES = ("fitness", "random", "novelty", "pmcns", "scalarization")
+NOVELTY_MODES = ("novelty", "pmcns", "scalarization")
+
+
+def minimal_criterion(
+    previous: float, fitness: npt.NDArray[np.float64], percentile: float, smoothing: float
+) -> float:
+    """mc_g = mc_{g-1} + max(0, (v_g - mc_{g-1}) S), v_g the P-th percentile of the population's
+    fitness (paper Eq. 9); the criterion only ever rises."""
+    v = float(np.percentile(fitness, 100.0 * percentile))
+    return previous + max(0.0, (v - previous) * smoothing)
+
+
+def pmcns_scores(
+    novelty_scores: npt.NDArray[np.float64], fitness: npt.NDArray[np.float64], mc: float
+) -> npt.NDArray[np.float64]:
+    """Novelty for individuals whose fitness meets the criterion, 0 otherwise (paper Eq. 10)."""
+    return np.where(fitness >= mc, novelty_scores, 0.0)
+
+
+def min_max(values: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """(v - min) / (max - min) within the population; 0 everywhere when max = min (Eq. 11)."""
+    low, high = float(values.min()), float(values.max())
+    if high == low:
+        return np.zeros_like(values, np.float64)
+    return (values - low) / (high - low)
+
+
+def scalarization_scores(
+    novelty_scores: npt.NDArray[np.float64], fitness: npt.NDArray[np.float64], rho: float
+) -> npt.NDArray[np.float64]:
+    """(1 - rho) * normalised fitness + rho * normalised novelty (paper Eq. 12)."""
+    return (1.0 - rho) * min_max(fitness) + rho * min_max(novelty_scores)
+
+
+@dataclass
+class Scorer:
+    """Turns one generation's fitness and behaviours into selection scores, keeping the state
+    the modes need across generations (the archive and the PMCNS criterion)."""
+
+    mode: str
+    k: int = 15
+    archive_probability: float = 0.02
+    percentile: float = 0.5
+    smoothing: float = 0.25
+    rho: float = 0.75
+    knn: str = "auto"
+    archive: Archive | None = None
+    mc: float = 0.0
+
+    def score(
+        self,
+        fitness: npt.NDArray[np.float64],
+        behaviours: npt.NDArray[np.float64],
+        generation: int,
+        rng: np.random.Generator,
+    ) -> npt.NDArray[np.float64]:
+        """Selection scores of the generation; updates the archive and the criterion."""
+        if self.mode == "fitness":
+            return np.asarray(fitness, np.float64).copy()
+        if self.mode == "random":
+            return rng.random(fitness.shape[0])
+        if self.mode not in NOVELTY_MODES:
+            raise ValueError(f"unknown scoring mode {self.mode!r}")
+        if self.archive is None:
+            self.archive = Archive(behaviours.shape[1])
+        nov = novelty(behaviours, self.archive.behaviours, self.k, self.knn)
+        self.archive.add(behaviours, generation, self.archive_probability, rng)
+        if self.mode == "novelty":
+            return nov
+        if self.mode == "pmcns":
+            # mc_0 = 0 for the initial population: every controller meets it (§6.1)
+            if generation > 0:
+                self.mc = minimal_criterion(self.mc, fitness, self.percentile, self.smoothing)
+            return pmcns_scores(nov, fitness, self.mc)
+        return scalarization_scores(nov, fitness, self.rho)

@@ -1,0 +1,46 @@
+"""Typed, frozen configuration sections built from plain mappings (TOML, JSON, overrides).
+
+One loader for every section: unknown keys and wrong types are errors that name the key;
+ranges are checked by each dataclass's ``__post_init__``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from swarmtai.errors import SwarmtaiError
+
+T = TypeVar("T")
+
+
+def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> T:
+    """Build the frozen dataclass ``cls`` from ``values``, checking keys and types."""
+    if not isinstance(values, Mapping):
+        raise SwarmtaiError(f"[{section}] must be a table of keys")
+    defaults = cls()
+    known = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    converted: dict[str, Any] = {}
+    for key, value in values.items():
+        if key not in known:
+            raise SwarmtaiError(f"unknown key {section}.{key}")
+        default = getattr(defaults, key)
+        expected = type(default)
+        if expected is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if isinstance(value, bool) != (expected is bool) or not isinstance(value, expected):
+            raise SwarmtaiError(
+                f"{section}.{key} must be {expected.__name__}, got {type(value).__name__} {value!r}"
+            )
+        converted[key] = value
+    try:
+        return dataclasses.replace(defaults, **converted)  # type: ignore[type-var]
+    except SwarmtaiError as exc:
+        message = str(exc)
+        raise SwarmtaiError(message if section in message else f"{section}: {message}") from None
+
+
+def section_to_dict(obj: Any) -> dict[str, Any]:
+    """The plain mapping of a section (for config.toml and checkpoints)."""
+    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
