@@ -212,9 +212,8 @@ def evolve(
             config, run_dir, arch=arch, resume=resume_dir is not None, observers=observers
         )
     except KeyboardInterrupt:
-        from swarmtai.runs import read_records
-
-        done = len(read_records(run_dir))
+        stopped = read_checkpoint(run_dir)
+        done = 0 if stopped is None else stopped["generation"] + 1
         click.echo(
             f"\ninterrupted: {run_dir} holds {done} finished generations; "
             f"continue with: swarmtai evolve --resume {run_dir}",

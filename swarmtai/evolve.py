@@ -18,8 +18,11 @@ resumed run continues exactly as if it had never stopped.
 
 from __future__ import annotations
 
+import contextlib
+import signal
+import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -108,6 +111,23 @@ class PhaseTimer:
         now = time.perf_counter()
         self.seconds[phase] = self.seconds.get(phase, 0.0) + now - self.clock
         self.clock = now
+
+
+@contextlib.contextmanager
+def deferred_interrupt() -> Iterator[None]:
+    """Hold back Ctrl-C (SIGINT) while a generation's files are written, then deliver it, so an
+    interrupted run always stops between two complete generations."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def seed_rng(seed: int, *stream: int) -> np.random.Generator:
@@ -265,23 +285,24 @@ def evolve(
         if scorer.archive is not None:
             archive = (scorer.archive.behaviours, scorer.archive.generations)
         seconds["total"] = sum(seconds.values())
-        writer.write_generation(
-            g,
-            record,
-            pop_arrays,
-            genomes[best],
-            archive,
-            {
-                "format": CHECKPOINT_FORMAT,
-                "generation": g,
-                "population": population.to_dict(),
-                "scoring_rng": scoring_rng.bit_generator.state,
-                "mc": scorer.mc,
-                "archive_size": record["archive_size"],
-                "best_so_far": best_so_far,
-                "evaluations": evaluations,
-            },
-        )
+        with deferred_interrupt():
+            writer.write_generation(
+                g,
+                record,
+                pop_arrays,
+                genomes[best],
+                archive,
+                {
+                    "format": CHECKPOINT_FORMAT,
+                    "generation": g,
+                    "population": population.to_dict(),
+                    "scoring_rng": scoring_rng.bit_generator.state,
+                    "mc": scorer.mc,
+                    "archive_size": record["archive_size"],
+                    "best_so_far": best_so_far,
+                    "evaluations": evaluations,
+                },
+            )
     summary = Summary(run_dir, config.run.generations, best_so_far, record)
     for obs in observers:
         obs.finish(summary)

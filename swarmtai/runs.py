@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import io
 import json
+import os
+import signal
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -79,6 +81,21 @@ def best_path(run_dir: Path, generation: int) -> Path:
     return run_dir / "best" / f"gen-{generation:04d}.json"
 
 
+FAULT_ENV = "SWARMTAI_FAULT"
+"""Fault injection for the crash tests: ``GENERATION:POINT`` makes the process SIGKILL itself
+at that point of that generation's writes (POINT: population, best, archive, record,
+checkpoint, or checkpoint-torn, which dies half-way through writing the checkpoint)."""
+
+
+def _fault(generation: int, point: str, path: Path | None = None) -> None:
+    spec = os.environ.get(FAULT_ENV)
+    if spec != f"{generation}:{point}":
+        return
+    if path is not None:  # leave a torn temporary file, as a crash inside write_atomic would
+        (path.parent / f".{path.name}.torn.tmp").write_text('{"format": "swarmtai-check')
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
 class RunWriter:
     """Writes one generation's files in the crash-safe order."""
 
@@ -94,15 +111,21 @@ class RunWriter:
         archive: tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]] | None,
         checkpoint: dict[str, Any],
     ) -> None:
+        _fault(generation, "population")
         write_npz(population_path(self.dir, generation), population)
+        _fault(generation, "best")
         write_text_atomic(
             best_path(self.dir, generation), json.dumps(genome_to_dict(best), indent=1) + "\n"
         )
+        _fault(generation, "archive")
         if archive is not None:
             write_npz(self.dir / ARCHIVE, {"behaviours": archive[0], "generation": archive[1]})
+        _fault(generation, "record")
         with open(self.dir / GENERATIONS, "a", encoding="utf-8") as fh:
             fh.write(json.dumps(record) + "\n")
             fh.flush()
+        _fault(generation, "checkpoint")
+        _fault(generation, "checkpoint-torn", self.dir / CHECKPOINT)
         write_text_atomic(self.dir / CHECKPOINT, json.dumps(checkpoint) + "\n")
 
 
@@ -146,7 +169,10 @@ def read_records(run_dir: Path) -> list[dict[str, Any]]:
 
 
 def discard_after(run_dir: Path, generation: int) -> None:
-    """Remove everything written for generations after ``generation`` (-1: all of them)."""
+    """Remove everything written for generations after ``generation`` (-1: all of them), and
+    temporary files left by a write that was interrupted."""
+    for tmp in [*run_dir.glob(".*.tmp"), *run_dir.glob("*/.*.tmp")]:
+        tmp.unlink()
     records = [r for r in read_records(run_dir) if r["generation"] <= generation]
     text = "".join(json.dumps(r) + "\n" for r in records)
     write_text_atomic(run_dir / GENERATIONS, text)
