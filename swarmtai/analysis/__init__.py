@@ -1,0 +1,40 @@
+"""Analysis of many runs, as in the paper's §3.3-3.5, §4.3-4.5 and §6.4.
+
+- :mod:`~swarmtai.analysis.collection` -- load a folder of runs grouped by method;
+- :mod:`~swarmtai.analysis.fitness` -- best-so-far trajectories, per-run highest fitness,
+  Mann-Whitney U tests;
+- :mod:`~swarmtai.analysis.exploration` -- 2-D histograms of the explored behaviour space;
+- :mod:`~swarmtai.analysis.som` -- Kohonen maps of behaviour vectors and region shares (Table 1);
+- :mod:`~swarmtai.analysis.complexity` -- least complex individual per fitness level
+  (Tables 2-3);
+- :mod:`~swarmtai.analysis.plots` -- matplotlib figures of all of the above;
+- :mod:`~swarmtai.analysis.report` -- ``swarmtai report``: figures as PNG, tables as Markdown/CSV.
+
+None of these modules imports the simulator.
+"""
+
+from swarmtai.analysis.collection import RunSet, load_runs, method_label
+from swarmtai.analysis.complexity import ComplexityRow, complexity_table
+from swarmtai.analysis.exploration import exploration_histogram
+from swarmtai.analysis.fitness import (
+    best_so_far,
+    compare_methods,
+    highest_fitness,
+    mann_whitney,
+)
+from swarmtai.analysis.som import BehaviourMap, train_map
+
+__all__ = [
+    "BehaviourMap",
+    "ComplexityRow",
+    "RunSet",
+    "best_so_far",
+    "compare_methods",
+    "complexity_table",
+    "exploration_histogram",
+    "highest_fitness",
+    "load_runs",
+    "mann_whitney",
+    "method_label",
+    "train_map",
+]

@@ -1,0 +1,77 @@
+"""Folders of runs grouped by method."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from swarmtai.errors import SwarmtaiError
+from swarmtai.runs import CONFIG, Run, load_run
+
+PREFIX = {
+    "fitness": "Fit",
+    "random": "Random",
+    "novelty": "NS",
+    "pmcns": "PMCNS",
+    "scalarization": "Scal",
+}
+
+
+def method_label(config: Mapping[str, Any]) -> str:
+    """The paper's method names: Fit, Random, NS-<bc>, PMCNS-<bc>, Scal-<bc> (e.g. NS-cmcl)."""
+    mode = config["search"]["mode"]
+    label = PREFIX.get(mode, mode)
+    if mode in ("novelty", "pmcns", "scalarization"):
+        label += f"-{config['search']['behaviour']}"
+    return label
+
+
+@dataclass
+class RunSet:
+    """Runs grouped by method label, each group in path order."""
+
+    groups: dict[str, list[Run]] = field(default_factory=dict)
+
+    def __getitem__(self, method: str) -> list[Run]:
+        return self.groups[method]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.groups)
+
+    def __len__(self) -> int:
+        return len(self.groups)
+
+    @property
+    def methods(self) -> list[str]:
+        return list(self.groups)
+
+    def items(self) -> Iterator[tuple[str, list[Run]]]:
+        return iter(self.groups.items())
+
+    @property
+    def task(self) -> str:
+        tasks = {r.config["run"]["task"] for runs in self.groups.values() for r in runs}
+        if len(tasks) != 1:
+            raise SwarmtaiError(f"runs of several tasks mixed: {', '.join(sorted(tasks))}")
+        return tasks.pop()
+
+
+def load_runs(folder: str | Path, *, task: str | None = None) -> RunSet:
+    """Every run directory below ``folder`` (any depth), grouped by :func:`method_label`.
+
+    ``task`` keeps only the runs of one task. Runs with no finished generation are skipped.
+    """
+    root = Path(folder)
+    if not root.is_dir():
+        raise SwarmtaiError(f"{root} is not a folder of runs")
+    groups: dict[str, list[Run]] = {}
+    for config_file in sorted(root.rglob(CONFIG)):
+        run = load_run(config_file.parent)
+        if not run.records or (task is not None and run.config["run"]["task"] != task):
+            continue
+        groups.setdefault(method_label(run.config), []).append(run)
+    if not groups:
+        raise SwarmtaiError(f"no finished runs found under {root}")
+    return RunSet(dict(sorted(groups.items())))

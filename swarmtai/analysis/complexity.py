@@ -1,0 +1,55 @@
+"""Complexity of the simplest good solutions (paper Tables 2 and 3).
+
+For each fitness level and each run: the least complex individual (neurons + enabled
+connections) of any generation whose fitness reaches the level, and the generation it appeared
+in (the first, on ties of complexity). The table averages both over the runs that reached the
+level.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from swarmtai.runs import Run
+
+
+@dataclass(frozen=True)
+class ComplexityRow:
+    level: float
+    runs_reaching: int
+    mean_generation: float
+    """NaN when no run reached the level."""
+    mean_complexity: float
+    """NaN when no run reached the level."""
+
+
+def simplest_at(run: Run, level: float) -> tuple[int, int] | None:
+    """(complexity, generation) of the run's least complex individual with fitness >= level."""
+    best: tuple[int, int] | None = None
+    for g in range(run.generations):
+        pop = run.population(g)
+        ok = pop["fitness"] >= level
+        if ok.any():
+            c = int(pop["complexity"][ok].min())
+            if best is None or c < best[0]:
+                best = (c, g)
+    return best
+
+
+def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[ComplexityRow]:
+    """One row per fitness level, averaged over the runs that reached it."""
+    rows = []
+    for level in levels:
+        found = [x for x in (simplest_at(r, level) for r in runs) if x is not None]
+        rows.append(
+            ComplexityRow(
+                level=float(level),
+                runs_reaching=len(found),
+                mean_generation=float(np.mean([g for _, g in found])) if found else float("nan"),
+                mean_complexity=float(np.mean([c for c, _ in found])) if found else float("nan"),
+            )
+        )
+    return rows

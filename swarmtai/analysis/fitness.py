@@ -1,0 +1,52 @@
+"""Fitness over time and between methods (paper Fig. 2, 6, 11 and their box plots)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from swarmtai.runs import Run
+
+
+def best_so_far(runs: Sequence[Run]) -> npt.NDArray[np.float64]:
+    """(runs, generations) post-evaluated best-so-far fitness; shorter runs are padded with NaN."""
+    length = max(r.generations for r in runs)
+    out = np.full((len(runs), length), np.nan)
+    for i, run in enumerate(runs):
+        out[i, : run.generations] = run.column("best_so_far")
+    return out
+
+
+def highest_fitness(runs: Sequence[Run]) -> npt.NDArray[np.float64]:
+    """(runs,) the highest post-evaluated fitness each run reached (its final best so far)."""
+    return np.array([float(np.nanmax(r.column("best_so_far"))) for r in runs])
+
+
+@dataclass(frozen=True)
+class MannWhitney:
+    """A two-sided Mann-Whitney U test between two samples."""
+
+    statistic: float
+    p_value: float
+
+
+def mann_whitney(a: npt.ArrayLike, b: npt.ArrayLike) -> MannWhitney:
+    """Two-sided Mann-Whitney U test (scipy.stats.mannwhitneyu), as in the paper's §3.3."""
+    from scipy.stats import mannwhitneyu
+
+    result = mannwhitneyu(np.asarray(a, float), np.asarray(b, float), alternative="two-sided")
+    return MannWhitney(float(result.statistic), float(result.pvalue))
+
+
+def compare_methods(groups: dict[str, Sequence[Run]]) -> list[tuple[str, str, MannWhitney]]:
+    """Mann-Whitney U tests of the per-run highest fitness for every pair of methods."""
+    names = list(groups)
+    highest = {m: highest_fitness(groups[m]) for m in names}
+    return [
+        (a, b, mann_whitney(highest[a], highest[b]))
+        for i, a in enumerate(names)
+        for b in names[i + 1 :]
+    ]
