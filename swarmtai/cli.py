@@ -230,6 +230,99 @@ def evolve(
 
 
 @cli.command()
+@click.argument("target", metavar="RUN_DIR|GENOME.json", type=click.Path(path_type=Path))
+@click.option(
+    "--generation", type=click.IntRange(min=0), help="Replay this generation's best genome."
+)
+@click.option(
+    "--best",
+    "use_best",
+    is_flag=True,
+    help="Replay the genome with the highest post-evaluated fitness (default).",
+)
+@click.option("--task", "task_name", help="aggregation or sharing (for a genome file).")
+@click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True)
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the placements.")
+@click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default: the run's).")
+@click.option(
+    "--rrd", "rrd_path", required=True, type=click.Path(path_type=Path), help="Output recording."
+)
+@ARCH
+def replay(
+    target: Path,
+    generation: int | None,
+    use_best: bool,
+    task_name: str | None,
+    trials: int,
+    seed: int,
+    steps: int | None,
+    rrd_path: Path,
+    arch: str,
+) -> None:
+    """Re-simulate a genome (of a run, or a genome file) and log its trials to rerun."""
+    import dataclasses
+
+    from swarmtai.config import Config
+    from swarmtai.neat.genome_json import load_genome
+    from swarmtai.replay import replay as run_replay
+    from swarmtai.runs import load_run
+    from swarmtai.sim.params import SimParams
+    from swarmtai.tasks import get_task
+    from swarmtai.tasks.placement import random_poses
+
+    if generation is not None and use_best:
+        raise SwarmtaiError("give --generation G or --best, not both")
+    if target.is_dir():
+        run = load_run(target)
+        if not run.records:
+            raise SwarmtaiError(f"{target} has no finished generation")
+        config = Config.from_dict(run.config)
+        if task_name is not None and task_name != config.run.task:
+            raise SwarmtaiError(f"{target} is a {config.run.task} run, not {task_name}")
+        task, params = get_task(config.run.task), config.sim
+        if generation is None:
+            generation = int(np.argmax(run.column("post_fitness")))
+        genome = run.best_genome(generation)
+        title = f"{config.preset or target.name} seed {config.run.seed}, generation {generation}"
+    else:
+        if generation is not None or use_best:
+            raise SwarmtaiError("--generation and --best need a run directory")
+        if task_name is None:
+            raise SwarmtaiError("a genome file needs --task aggregation|sharing")
+        task, params = get_task(task_name), SimParams()
+        genome = load_genome(target)
+        title = target.stem
+    if genome.n_inputs != task.n_inputs:
+        raise SwarmtaiError(
+            f"{target}: the {task.name} task needs {task.n_inputs} inputs, "
+            f"the genome has {genome.n_inputs}"
+        )
+    if steps is not None:
+        params = dataclasses.replace(params, steps=steps)
+    poses = random_poses(
+        trials, task.n_robots, params, np.random.default_rng(seed), avoid_station=task.sharing
+    )
+    summary = run_replay(genome, task, params, poses, rrd_path, arch=arch, title=title)
+    click.echo(
+        f"replayed {title}: {summary.trials} trials x {summary.steps} steps, fitness "
+        f"{summary.fitness:.4f}; open with: rerun {rrd_path}"
+    )
+
+
+@cli.command()
+@click.argument("runs_dir", metavar="RUNS_DIR", type=click.Path(path_type=Path))
+@click.option(
+    "--out", "out_dir", required=True, type=click.Path(path_type=Path), help="Report folder."
+)
+def report(runs_dir: Path, out_dir: Path) -> None:
+    """Figures (PNG) and tables (Markdown, CSV) of every run under RUNS_DIR, grouped by method."""
+    from swarmtai.analysis.report import write_report
+
+    written = write_report(runs_dir, out_dir)
+    click.echo(f"wrote {len(written)} files to {out_dir} (see {out_dir / 'report.md'})")
+
+
+@cli.command()
 def presets() -> None:
     """List the presets of experiments.toml with a one-line description."""
     from swarmtai.config import experiments_path, preset_summaries

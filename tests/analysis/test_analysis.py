@@ -1,0 +1,142 @@
+"""Analysis functions on synthetic runs with known answers (paper §3.3-3.5, §4.3-4.5)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.stats import mannwhitneyu
+
+from swarmtai.analysis import (
+    best_so_far,
+    compare_methods,
+    complexity_table,
+    exploration_histogram,
+    highest_fitness,
+    load_runs,
+    mann_whitney,
+    method_label,
+    train_map,
+)
+from swarmtai.errors import SwarmtaiError
+from tests.analysis.synthetic import make_run
+
+
+@pytest.fixture
+def runs_dir(tmp_path):
+    """Two Fit runs and one NS-simple run of the sharing task."""
+    make_run(
+        tmp_path / "fit-0",
+        best_so_far=[0.1, 0.3, 0.3],
+        fitness=[[0.5, 0.7], [0.72, 0.9], [0.1, 0.2]],
+        complexity=[[71, 80], [75, 90], [60, 61]],
+    )
+    make_run(
+        tmp_path / "fit-1",
+        best_so_far=[0.2, 0.4],
+        fitness=[[0.8, 0.1], [0.3, 0.95]],
+        complexity=[[85, 70], [72, 100]],
+    )
+    make_run(
+        tmp_path / "ns-0",
+        preset="sharing-ns",
+        best_so_far=[0.05, 0.5],
+        fitness=[[0.1, 0.2], [0.3, 0.4]],
+        complexity=[[107, 107], [108, 110]],
+    )
+    (tmp_path / "empty").mkdir()
+    return tmp_path
+
+
+def test_load_runs_groups_by_method(runs_dir) -> None:
+    runs = load_runs(runs_dir)
+    assert runs.methods == ["Fit", "NS-simple"]
+    assert [r.path.name for r in runs["Fit"]] == ["fit-0", "fit-1"]
+    assert runs.task == "sharing"
+    with pytest.raises(SwarmtaiError, match="no finished runs"):
+        load_runs(runs_dir, task="aggregation")
+    with pytest.raises(SwarmtaiError, match="not a folder"):
+        load_runs(runs_dir / "missing")
+
+
+def test_method_labels() -> None:
+    assert method_label({"search": {"mode": "pmcns", "behaviour": "extra"}}) == "PMCNS-extra"
+    assert method_label({"search": {"mode": "fitness", "behaviour": "cmcl"}}) == "Fit"
+    assert method_label({"search": {"mode": "novelty", "behaviour": "cm"}}) == "NS-cm"
+
+
+def test_best_so_far_and_highest(runs_dir) -> None:
+    fit = load_runs(runs_dir)["Fit"]
+    curves = best_so_far(fit)
+    assert curves.shape == (2, 3)
+    assert curves[0].tolist() == [0.1, 0.3, 0.3]
+    assert curves[1, :2].tolist() == [0.2, 0.4]
+    assert np.isnan(curves[1, 2])
+    assert highest_fitness(fit).tolist() == [0.3, 0.4]
+
+
+def test_mann_whitney_matches_scipy_and_hand() -> None:
+    a, b = [0.1, 0.2, 0.3], [0.4, 0.5, 0.6]
+    result = mann_whitney(a, b)
+    assert result.statistic == 0.0
+    assert result.p_value == pytest.approx(0.1)  # exact: 2 of the C(6,3) = 20 orderings
+    rng = np.random.default_rng(0)
+    x, y = rng.random(30), rng.random(30) + 0.2
+    ref = mannwhitneyu(x, y, alternative="two-sided")
+    got = mann_whitney(x, y)
+    assert (got.statistic, got.p_value) == (float(ref.statistic), float(ref.pvalue))
+
+
+def test_compare_methods_pairs(runs_dir) -> None:
+    pairs = compare_methods(load_runs(runs_dir).groups)
+    assert [(a, b) for a, b, _ in pairs] == [("Fit", "NS-simple")]
+
+
+def test_complexity_table_by_hand(runs_dir) -> None:
+    """Level 0.7: fit-0 has (80, g0), (75, g1), (90, g1) -> 75 at g1; fit-1 has (85, g0) and
+    (100, g1) -> 85 at g0. Means: generation 0.5, complexity 80. Level 0.92: only fit-1's
+    (100, g1). Level 0.99: nobody."""
+    rows = complexity_table(load_runs(runs_dir)["Fit"], [0.7, 0.92, 0.99])
+    assert (rows[0].runs_reaching, rows[0].mean_generation, rows[0].mean_complexity) == (
+        2,
+        0.5,
+        80.0,
+    )
+    assert (rows[1].runs_reaching, rows[1].mean_generation, rows[1].mean_complexity) == (
+        1,
+        1.0,
+        100.0,
+    )
+    assert rows[2].runs_reaching == 0
+    assert np.isnan(rows[2].mean_complexity)
+
+
+def test_exploration_histogram(tmp_path) -> None:
+    simple = np.array(
+        [[[0.0, 0.0], [1.0, 1.0], [0.4, 0.95]], [[0.4, 0.96], [0.0, 0.01], [0.99, 0.99]]]
+    )
+    make_run(
+        tmp_path / "r",
+        best_so_far=[0.1, 0.2],
+        fitness=[[0.1] * 3] * 2,
+        complexity=[[71] * 3] * 2,
+        behaviour={"simple": simple},
+    )
+    counts, x_edges, _ = exploration_histogram(load_runs(tmp_path)["Fit"], bins=10)
+    assert counts.sum() == 6
+    assert counts[0, 0] == 2  # (0, 0) and (0, 0.01)
+    assert counts[9, 9] == 2  # (1, 1) on the upper edge, and (0.99, 0.99)
+    assert counts[4, 9] == 2
+    assert x_edges.tolist() == pytest.approx(np.linspace(0, 1, 11).tolist())
+
+
+def test_som_shares_sum_to_100_and_separate_clusters() -> None:
+    rng = np.random.default_rng(3)
+    low = rng.normal(0.2, 0.02, (200, 4))
+    high = rng.normal(0.8, 0.02, (300, 4))
+    som = train_map({"a": low, "b": high}, shape=(3, 3), iterations=2000, seed=1)
+    shares_a, shares_b = som.shares(low), som.shares(high)
+    assert shares_a.sum() == pytest.approx(100.0)
+    assert shares_b.sum() == pytest.approx(100.0)
+    assert set(np.nonzero(shares_a)[0]).isdisjoint(np.nonzero(shares_b)[0])
+    again = train_map({"a": low, "b": high}, shape=(3, 3), iterations=2000, seed=1)
+    assert np.array_equal(again.weights, som.weights)

@@ -1,0 +1,148 @@
+"""Replays, the report and the notebooks, on small runs made here (issue: inspect and analyse)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarmtai.config import build_config
+from swarmtai.evolve import evolve
+from tests.test_cli import run_cli
+
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+TINY = [
+    "neat.population=10",
+    "run.trials=2",
+    "run.post_trials=2",
+    "sim.steps=300",
+    "run.generations=3",
+]
+
+
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory, taichi_cpu) -> Path:
+    """2 methods x 2 seeds for each task, 3 generations each."""
+    root = tmp_path_factory.mktemp("runs")
+    for task, methods in (
+        ("aggregation", ["aggregation-fit", "aggregation-ns-cmcl"]),
+        ("sharing", ["sharing-fit", "sharing-pmcns"]),
+    ):
+        for preset in methods:
+            for seed in (0, 1):
+                config = build_config(preset, [*TINY, "log.rerun=false"], {"run.seed": seed})
+                evolve(config, root / task / f"{preset}-s{seed}")
+    return root
+
+
+def entity_rows(path: Path) -> dict[str, int]:
+    from rerun.chunk import RrdReader
+
+    rows: dict[str, int] = {}
+    for chunk in RrdReader(str(path)).stream().to_chunks():
+        rows[str(chunk.entity_path)] = rows.get(str(chunk.entity_path), 0) + chunk.num_rows
+    return rows
+
+
+def test_replay_of_a_run(capsys, runs_root: Path, tmp_path: Path) -> None:
+    run_dir = runs_root / "sharing" / "sharing-pmcns-s0"
+    out = tmp_path / "replay.rrd"
+    args = ["replay", str(run_dir), "--best", "--trials", "2", "--steps", "120", "--rrd", str(out)]
+    code, stdout, err = run_cli(capsys, *args)
+    assert code == 0, err
+    assert "open with: rerun" in stdout
+    rows = entity_rows(out)
+    for k in (0, 1):
+        assert rows[f"/trial_{k}/arena/robots"] == 121  # start state + 120 steps
+        assert rows[f"/trial_{k}/arena/headings"] == 121
+        assert rows[f"/trial_{k}/energy/robot_4"] == 121
+        assert rows[f"/trial_{k}/outputs/robot_0/stop"] == 120
+        assert rows[f"/trial_{k}/inputs/robot_2/station_7"] == 120
+        assert rows[f"/trial_{k}/charging/robot_0"] == 120
+        assert f"/trial_{k}/arena/trails" in rows
+        assert rows[f"/trial_{k}/arena/station"] == 1
+    assert "/trial_2/arena/robots" not in rows
+
+
+def test_replay_of_a_genome_file(capsys, tmp_path: Path) -> None:
+    genome = Path(__file__).resolve().parents[1] / "examples" / "aggregation-initial.json"
+    out = tmp_path / "g.rrd"
+    args = ["replay", str(genome), "--task", "aggregation", "--steps", "50", "--rrd", str(out)]
+    code, _, err = run_cli(capsys, *args)
+    assert code == 0, err
+    rows = entity_rows(out)
+    assert rows["/trial_0/arena/robots"] == 51
+    assert rows["/trial_0/inputs/robot_6/count"] == 50
+    assert "/trial_0/arena/station" not in rows
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--generation", "7"], "has generations 0..2, not 7"),
+        (["--generation", "1", "--best"], "not both"),
+        (["--task", "aggregation"], "is a sharing run"),
+    ],
+)
+def test_replay_errors(capsys, runs_root: Path, tmp_path: Path, args, message) -> None:
+    out = tmp_path / "x.rrd"
+    run_dir = runs_root / "sharing" / "sharing-fit-s0"
+    code, _, err = run_cli(capsys, "replay", str(run_dir), *args, "--rrd", str(out))
+    assert code == 2
+    assert message in err
+    assert not out.exists()
+
+
+def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Path) -> None:
+    out = tmp_path / "report"
+    code, _, err = run_cli(capsys, "report", str(runs_root), "--out", str(out))
+    assert code == 0, err
+    names = {p.name for p in out.iterdir()}
+    for task, methods in (
+        ("aggregation", ["Fit", "NS-cmcl"]),
+        ("sharing", ["Fit", "PMCNS-simple"]),
+    ):
+        assert {f"{task}-fitness.png", f"{task}-boxplot.png"} <= names
+        assert {
+            f"{task}-{t}.csv" for t in ("highest", "mann-whitney", "complexity", "som")
+        } <= names
+        assert {f"{task}-som-{m}.png" for m in methods} <= names
+    assert {"sharing-exploration-Fit.png", "sharing-exploration-PMCNS-simple.png"} <= names
+    assert (out / "sharing-fitness.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    som = np.loadtxt(out / "aggregation-som.csv", delimiter=",", skiprows=1)
+    assert som[:, 1].sum() == pytest.approx(100.0)
+    assert som[:, 2].sum() == pytest.approx(100.0)
+    highest = (out / "sharing-highest.csv").read_text().splitlines()
+    assert highest[0] == "method,runs,median,mean,max"
+    assert highest[1].startswith("Fit,2,")
+    assert "## sharing" in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize("name", ["aggregation", "sharing", "archive"])
+def test_notebooks_execute(runs_root: Path, name: str, monkeypatch) -> None:
+    import nbformat
+    from nbclient import NotebookClient
+
+    notebook = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    assert all(
+        not c.get("outputs") for c in notebook.cells if c.cell_type == "code"
+    )  # committed clean
+    task_dir = "aggregation" if name == "aggregation" else "sharing"
+    monkeypatch.setenv("SWARMTAI_RUNS", str(runs_root / task_dir))
+    monkeypatch.setenv("SWARMTAI_RUN", str(runs_root / "sharing" / "sharing-pmcns-s1"))
+    client = NotebookClient(
+        notebook,
+        timeout=300,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(NOTEBOOKS)}},
+    )
+    client.execute()
+    outputs = [o for c in notebook.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert images  # the figures were drawn
+    text = json.dumps([o.get("data", {}) for o in outputs])
+    if name != "archive":
+        assert "p-value" in text  # the Mann-Whitney table was printed
