@@ -3,7 +3,9 @@
 Layout (STACK_NOTES.md): the outermost loop runs in parallel over worlds (world ``w`` is genome
 ``w // n_trials``, trial ``w % n_trials``); inside it, the time loop and the robots run serially.
 Each world's slots are written by one thread only, so no atomics are used and results are
-bit-identical for any thread count.
+bit-identical for any thread count. Robot-robot sensing and collisions look only at robots in
+neighbouring cells of a uniform grid rebuilt every step (one cell for small swarms), so large
+swarms cost O(N) per robot-step instead of O(N^2).
 
 Per step (DESIGN.md §2-4, mirrored by :mod:`swarmtai.sim.reference`):
 
@@ -21,7 +23,7 @@ ndim only, so new batch sizes and network sizes never recompile.
 """
 
 import taichi as ti
-from swarmtai.kernels.geometry import BIG, arc_move, ray_disc, ray_walls, squash
+from swarmtai.kernels.geometry import BIG, PI, TWO_PI, arc_move, ray_disc, ray_walls, squash
 
 f32, f64, i32 = ti.f32, ti.f64, ti.i32
 ND = ti.types.ndarray
@@ -75,15 +77,76 @@ def _ring(
     r_sq: f32,
 ):
     """Lower the 8 sector distances ``dist`` (a local vector) by this ring's rays against the
-    disc (c, sqrt(r_sq)). Rays start on the perimeter of the robot at (px, py), heading (c, s)."""
-    for k in range(SECTORS * n_rays):
+    disc (c, sqrt(r_sq)). Rays start on the perimeter of the robot at (px, py), heading (c, s).
+
+    Every ray is radial (its line passes through the robot's centre) and the 8 n rays of a ring
+    are evenly spaced, ray k at ``(k + 1/2) 2 pi / (8 n) - pi / 8``. A disc of radius R whose
+    centre is d > R + r away can therefore only be hit by rays within asin(R / d) of its
+    bearing (and never from behind), so only those few rays are cast (with a 1e-3 rad margin;
+    the ray test itself decides): the readings are exactly those of casting every ray.
+    """
+    dx = cx - px
+    dy = cy - py
+    d = ti.sqrt(dx * dx + dy * dy)
+    big_r = ti.sqrt(r_sq)
+    n_total = SECTORS * n_rays
+    k_lo = 0
+    k_hi = n_total - 1
+    if d > big_r + rad + 1.0e-4:
+        spacing = TWO_PI / ti.cast(n_total, f32)
+        first = 0.5 * spacing - PI / SECTORS
+        bearing = ti.atan2(c * dy - s * dx, c * dx + s * dy)
+        window = ti.asin(ti.min(big_r / d, 1.0)) + 1.0e-3
+        k_lo = ti.cast(ti.ceil((bearing - window - first) / spacing), i32)
+        k_hi = ti.cast(ti.floor((bearing + window - first) / spacing), i32)
+    for kk in range(k_lo, k_hi + 1):
+        k = (kk % n_total + n_total) % n_total
         ca = rays[ray0 + k, 0]
         sa = rays[ray0 + k, 1]
         ux = c * ca - s * sa
         uy = s * ca + c * sa
-        d = ray_disc(px + rad * ux, py + rad * uy, ux, uy, cx, cy, r_sq)
+        d_hit = ray_disc(px + rad * ux, py + rad * uy, ux, uy, cx, cy, r_sq)
         i = k // n_rays
-        dist[i] = ti.min(dist[i], d)
+        dist[i] = ti.min(dist[i], d_hit)
+
+
+@ti.func
+def _build_grid(
+    pose: ti.template(),
+    w: i32,
+    n_robots: i32,
+    grid_n: i32,
+    cell_size: f32,
+    half: f32,
+    grid_start: ti.template(),
+    grid_fill: ti.template(),
+    grid_items: ti.template(),
+    grid_cell: ti.template(),
+):
+    """Bin world ``w``'s robots into a grid_n x grid_n grid of cells at least as wide as the
+    farthest interaction (2 r + robot range), by counting sort. A robot then only needs the
+    robots of its own and the 8 neighbouring cells; with grid_n = 1 every robot is in one cell
+    and the loops visit all pairs. Either way the results are the same."""
+    n_cells = grid_n * grid_n
+    for c in range(n_cells + 1):
+        grid_start[w, c] = 0
+    for r in range(n_robots):
+        cx = ti.min(
+            ti.max(ti.cast(ti.floor((pose[w, r, 0] + half) / cell_size), i32), 0), grid_n - 1
+        )
+        cy = ti.min(
+            ti.max(ti.cast(ti.floor((pose[w, r, 1] + half) / cell_size), i32), 0), grid_n - 1
+        )
+        cell = cx * grid_n + cy
+        grid_cell[w, r] = cell
+        grid_start[w, cell + 1] = grid_start[w, cell + 1] + 1
+    for c in range(n_cells):
+        grid_start[w, c + 1] = grid_start[w, c + 1] + grid_start[w, c]
+        grid_fill[w, c] = grid_start[w, c]
+    for r in range(n_robots):
+        cell = grid_cell[w, r]
+        grid_items[w, grid_fill[w, cell]] = r
+        grid_fill[w, cell] = grid_fill[w, cell] + 1
 
 
 @ti.kernel
@@ -115,6 +178,11 @@ def run_worlds(
     values: ND(dtype=f32, ndim=1),
     node_stride: i32,
     scratch: ND(dtype=f32, ndim=3),
+    grid_n: i32,
+    grid_start: ND(dtype=i32, ndim=2),
+    grid_fill: ND(dtype=i32, ndim=2),
+    grid_items: ND(dtype=i32, ndim=2),
+    grid_cell: ND(dtype=i32, ndim=2),
     samples: ND(dtype=f32, ndim=4),
     stats: ND(dtype=f64, ndim=2),
     tr_pose: ND(dtype=f32, ndim=4),
@@ -149,9 +217,12 @@ def run_worlds(
     rob_reach_sq = (2.0 * rad + rob_range) * (2.0 * rad + rob_range)
     sta_reach = rad + sta_range + sta_radius
     count_sq = count_range * count_range
+    cell_size = 2.0 * half / ti.cast(grid_n, f32)
     rob_ray0 = SECTORS * n_obs_rays
     sta_ray0 = rob_ray0 + SECTORS * n_rob_rays
 
+    # small blocks of worlds per task balance the threads when worlds are few (a few hundred)
+    ti.loop_config(block_dim=8)
     for w in range(n_worlds):
         g = w // n_trials
         trial = w % n_trials
@@ -182,6 +253,19 @@ def run_worlds(
 
         for t in range(n_steps):
             cur = t % 2
+            if grid_n > 1 or t == 0:  # with one cell the list never changes
+                _build_grid(
+                    pose,
+                    w,
+                    n_robots,
+                    grid_n,
+                    cell_size,
+                    half,
+                    grid_start,
+                    grid_fill,
+                    grid_items,
+                    grid_cell,
+                )
             # ---- 1-3: sense, think, act (from the poses at the start of the step)
             for r in range(n_robots):
                 px = pose[w, r, 0]
@@ -205,30 +289,50 @@ def run_worlds(
                             i = k // n_obs_rays
                             obs[i] = ti.min(obs[i], d)
                     near = 0
-                    for j in range(n_robots):
-                        if j != r:
-                            qx = pose[w, j, 0]
-                            qy = pose[w, j, 1]
-                            d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
-                            if d_sq < count_sq:
-                                near += 1
-                            if d_sq < obs_reach_sq:
-                                _ring(obs, rays, 0, n_obs_rays, c, s, px, py, rad, qx, qy, rad_sq)
-                            if d_sq < rob_reach_sq:
-                                _ring(
-                                    rob,
-                                    rays,
-                                    rob_ray0,
-                                    n_rob_rays,
-                                    c,
-                                    s,
-                                    px,
-                                    py,
-                                    rad,
-                                    qx,
-                                    qy,
-                                    rad_sq,
-                                )
+                    cell = grid_cell[w, r]
+                    gx = cell // grid_n
+                    gy = cell % grid_n
+                    for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, grid_n - 1) + 1):
+                        for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, grid_n - 1) + 1):
+                            nb = cx * grid_n + cy
+                            for q in range(grid_start[w, nb], grid_start[w, nb + 1]):
+                                j = grid_items[w, q]
+                                if j != r:
+                                    qx = pose[w, j, 0]
+                                    qy = pose[w, j, 1]
+                                    d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
+                                    if d_sq < count_sq:
+                                        near += 1
+                                    if d_sq < obs_reach_sq:
+                                        _ring(
+                                            obs,
+                                            rays,
+                                            0,
+                                            n_obs_rays,
+                                            c,
+                                            s,
+                                            px,
+                                            py,
+                                            rad,
+                                            qx,
+                                            qy,
+                                            rad_sq,
+                                        )
+                                    if d_sq < rob_reach_sq:
+                                        _ring(
+                                            rob,
+                                            rays,
+                                            rob_ray0,
+                                            n_rob_rays,
+                                            c,
+                                            s,
+                                            px,
+                                            py,
+                                            rad,
+                                            qx,
+                                            qy,
+                                            rad_sq,
+                                        )
                     # distances -> readings 2 d / range - 1 (DESIGN.md §2)
                     base = (w * n_robots + r) * node_stride
                     me = base + cur  # slot of node i in this step: me + 2 i
@@ -281,14 +385,21 @@ def run_worlds(
                 ok = 1
                 if ti.abs(qx) > limit or ti.abs(qy) > limit:
                     ok = 0
-                for j in range(n_robots):
-                    if j != r and ok == 1:
-                        ax = qx - pose[w, j, 0]
-                        ay = qy - pose[w, j, 1]
-                        bx = qx - scratch[w, j, S_QX]
-                        by = qy - scratch[w, j, S_QY]
-                        if ax * ax + ay * ay < two_r_sq or bx * bx + by * by < two_r_sq:
-                            ok = 0
+                cell = grid_cell[w, r]
+                gx = cell // grid_n
+                gy = cell % grid_n
+                for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, grid_n - 1) + 1):
+                    for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, grid_n - 1) + 1):
+                        nb = cx * grid_n + cy
+                        for q in range(grid_start[w, nb], grid_start[w, nb + 1]):
+                            j = grid_items[w, q]
+                            if j != r and ok == 1:
+                                ax = qx - pose[w, j, 0]
+                                ay = qy - pose[w, j, 1]
+                                bx = qx - scratch[w, j, S_QX]
+                                by = qy - scratch[w, j, S_QY]
+                                if ax * ax + ay * ay < two_r_sq or bx * bx + by * by < two_r_sq:
+                                    ok = 0
                 scratch[w, r, S_OK] = ti.cast(ok, f32)
             for r in range(n_robots):
                 if scratch[w, r, S_OK] > 0.5:

@@ -123,3 +123,114 @@ def format_sim(result: dict[str, Any]) -> str:
                 f"{row[prefix + 'ratio']:>9.0f}{row[prefix + 'taichi_seconds']:>9.2f}"
             )
     return "\n".join(lines)
+
+
+def _rate(sim: Any, batch: Any, poses: np.ndarray, steps: int) -> float:
+    """Robot-steps per second of one simulator call (after a compiling warm-up call)."""
+    sim.run(batch, poses, steps=2)
+    start = time.perf_counter()
+    sim.run(batch, poses, steps=steps)
+    seconds = time.perf_counter() - start
+    return batch.n_genomes * poses.shape[0] * poses.shape[1] * steps / seconds
+
+
+def bench_scaling(
+    *,
+    arch: str = "cpu",
+    robots: tuple[int, ...] = (5, 20, 100),
+    populations: tuple[int, ...] = (50, 200, 1000, 2000),
+    steps: int = 500,
+    phase_generations: int = 2,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Throughput against swarm size and population size, and the share of each phase of a
+    paper-size ``sharing-pmcns`` generation (the last of ``phase_generations``).
+
+    Swarm size: 200 worlds (100 genomes x 2 trials) of the sharing task, ``steps`` steps, both
+    populations of :func:`bench_sim` (random; moving, which never stops or dies). Population:
+    G genomes x 10 trials of 5 robots, random genomes.
+    """
+    import tempfile
+    from pathlib import Path
+
+    from swarmtai.config import build_config
+    from swarmtai.evolve import evolve
+    from swarmtai.observers import RerunObserver
+    from swarmtai.sim.taichi_sim import TaichiSimulator
+
+    out: dict[str, Any] = {"arch": arch, "steps": steps, "robots": [], "populations": []}
+    rng = np.random.default_rng(seed)
+    for n in robots:
+        task = get_task("sharing", n)
+        params = SimParams()
+        genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(100)]
+        poses = random_poses(2, n, params, rng, avoid_station=True)
+        moving = dataclasses.replace(params, drain_idle=0.0, drain_motor=0.0)
+        row = {"robots": n}
+        for case, members, case_params in (
+            ("random", genomes, params),
+            ("moving", [_never_stop(g) for g in genomes], moving),
+        ):
+            batch = flatten([compile_genome(g) for g in members])
+            row[f"{case}_robot_steps_per_s"] = _rate(
+                TaichiSimulator(task, case_params, arch=arch), batch, poses, steps
+            )
+        out["robots"].append(row)
+    task = get_task("sharing")
+    sim = TaichiSimulator(task, SimParams(), arch=arch)
+    for size in populations:
+        genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(size)]
+        poses = random_poses(10, 5, SimParams(), rng, avoid_station=True)
+        batch = flatten([compile_genome(g) for g in genomes])
+        out["populations"].append(
+            {"genomes": size, "robot_steps_per_s": _rate(sim, batch, poses, steps)}
+        )
+    config = build_config("sharing-pmcns", [], {"run.generations": phase_generations})
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = Path(tmp) / "run"
+        run_dir.mkdir()
+        evolve(config, run_dir, arch=arch, observers=[RerunObserver(run_dir)])
+        from swarmtai.runs import read_records
+
+        seconds = read_records(run_dir)[-1]["seconds"]
+    total = seconds["total"]
+    out["phases"] = {
+        "generation_seconds": total,
+        "share": {k: v / total for k, v in seconds.items() if k != "total"},
+        "neat_compile_novelty_share": (seconds["neat"] + seconds["compile"] + seconds["novelty"])
+        / total,
+    }
+    small, large = out["robots"][0], out["robots"][-1]
+    out["per_robot_slowdown"] = {
+        case: small[f"{case}_robot_steps_per_s"] / large[f"{case}_robot_steps_per_s"]
+        for case in ("random", "moving")
+    }
+    return out
+
+
+def format_scaling(result: dict[str, Any]) -> str:
+    """A human-readable table of :func:`bench_scaling`'s result."""
+    lines = [f"bench scaling on {result['arch']} ({result['steps']} steps per trial)", ""]
+    lines.append(f"{'robots/arena':<14}{'random M/s':>12}{'moving M/s':>12}")
+    for row in result["robots"]:
+        lines.append(
+            f"{row['robots']:<14}{row['random_robot_steps_per_s'] / 1e6:>12.2f}"
+            f"{row['moving_robot_steps_per_s'] / 1e6:>12.2f}"
+        )
+    slow = result["per_robot_slowdown"]
+    lines.append(
+        f"per-robot throughput, smallest / largest swarm: random {slow['random']:.2f}x, "
+        f"moving {slow['moving']:.2f}x"
+    )
+    lines += ["", f"{'genomes x 10 trials':<20}{'M robot-steps/s':>16}"]
+    for row in result["populations"]:
+        lines.append(f"{row['genomes']:<20}{row['robot_steps_per_s'] / 1e6:>16.2f}")
+    phases = result["phases"]
+    lines += [
+        "",
+        f"sharing-pmcns generation (200 x 10 trials): {phases['generation_seconds']:.2f} s",
+    ]
+    for name, share in phases["share"].items():
+        lines.append(f"  {name:<16}{100 * share:>6.1f} %")
+    lines.append(f"  NEAT + compile + novelty: {100 * phases['neat_compile_novelty_share']:.1f} %")
+    return "\n".join(lines)

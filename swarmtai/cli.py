@@ -48,6 +48,11 @@ def cli() -> None:
     help="Write per-step arrays (pose, energy, inputs, outputs, charging) to this .npz.",
 )
 @click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default 2500).")
+@click.option(
+    "--robots",
+    type=click.IntRange(min=2, max=1000),
+    help="Robots per arena (default: the paper's 7 / 5): how does the controller scale?",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
 def evaluate(
@@ -58,6 +63,7 @@ def evaluate(
     poses_path: Path | None,
     trace_path: Path | None,
     steps: int | None,
+    robots: int | None,
     as_json: bool,
     arch: str,
 ) -> None:
@@ -71,7 +77,7 @@ def evaluate(
     from swarmtai.tasks import get_task
     from swarmtai.tasks.placement import load_poses, random_poses
 
-    task = get_task(task_name)
+    task = get_task(task_name, robots)
     genome = load_genome(genome_path)
     if genome.n_inputs != task.n_inputs or genome.n_outputs != task.n_outputs:
         raise SwarmtaiError(
@@ -89,6 +95,7 @@ def evaluate(
     ev = run_evaluation(simulator, [genome], poses, trace=trace_path is not None)
     report: dict[str, Any] = {
         "task": task.name,
+        "robots": task.n_robots,
         "fitness": float(ev.fitness[0]),
         "trial_fitness": [float(f) for f in ev.trial_fitness[0]],
         "behaviour": {name: [float(v) for v in b[0]] for name, b in ev.behaviours.items()},
@@ -377,6 +384,19 @@ def bench_sim_command(
         tasks=tasks or ("aggregation", "sharing"),
     )
     click.echo(json.dumps(result) if as_json else format_sim(result))
+
+
+@bench.command("scaling")
+@click.option("--steps", type=click.IntRange(min=50), default=500, show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@ARCH
+def bench_scaling_command(steps: int, as_json: bool, arch: str) -> None:
+    """Throughput against swarm size (5, 20, 100 robots) and population size (50-2000), and
+    the share of each phase of a paper-size sharing-pmcns generation."""
+    from swarmtai.bench import bench_scaling, format_scaling
+
+    result = bench_scaling(arch=arch, steps=steps)
+    click.echo(json.dumps(result) if as_json else format_scaling(result))
 
 
 @bench.command("xor")

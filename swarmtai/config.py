@@ -43,6 +43,8 @@ class RunSection:
     """What to run: task, budget, seed (paper §3.1-3.2, §4.1-4.2)."""
 
     task: str = "sharing"
+    robots: int = 0
+    """Robots per arena; 0 means the paper's (7 for aggregation, 5 for sharing)."""
     generations: int = 400
     trials: int = 10
     post_trials: int = 100
@@ -59,6 +61,8 @@ class RunSection:
                 raise SwarmtaiError(f"run.{name} must be >= 1, got {getattr(self, name)}")
         if self.seed < 0:
             raise SwarmtaiError(f"run.seed must be >= 0, got {self.seed}")
+        if self.robots != 0 and not 2 <= self.robots <= 1000:
+            raise SwarmtaiError(f"run.robots must be 0 (the paper's) or 2..1000, got {self.robots}")
 
 
 @dataclass(frozen=True)

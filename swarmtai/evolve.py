@@ -49,7 +49,7 @@ from swarmtai.runs import (
 )
 from swarmtai.search.novelty import Archive
 from swarmtai.search.scoring import NOVELTY_MODES, Scorer
-from swarmtai.tasks import TASKS
+from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses
 
 
@@ -170,7 +170,7 @@ def evolve(
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
     seed = config.run.seed
-    task = TASKS[config.run.task]()
+    task = get_task(config.run.task, config.run.robots)
     checkpoint = read_checkpoint(run_dir) if resume else None
     if not resume:
         write_config(run_dir, config)

@@ -37,6 +37,7 @@ def test_evaluate_json_fields_sharing(capsys, taichi_cpu, tmp_path) -> None:
     report = json.loads(out)
     assert set(report) == {
         "task",
+        "robots",
         "fitness",
         "trial_fitness",
         "behaviour",

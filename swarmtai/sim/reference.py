@@ -131,8 +131,12 @@ class _World:
     def sense(self, r: int) -> list[float]:
         """The network inputs of robot r (DESIGN.md §2 sensor table and input order)."""
         p, x, y, th = self.p, self.x[r], self.y[r], self.theta[r]
-        others = [j for j in range(self.n) if j != r]
         rad = p.robot_radius
+        # robots farther than 2 r + range cannot be hit by any ray: leave them out
+        reach = 2 * rad + max(p.obstacle_range, p.robot_range)
+        others = [
+            j for j in range(self.n) if j != r and math.hypot(self.x[j] - x, self.y[j] - y) < reach
+        ]
 
         def obstacle(ox: float, oy: float, ux: float, uy: float) -> float:
             d = ray_walls(ox, oy, ux, uy, p.arena_half)
@@ -149,7 +153,9 @@ class _World:
         inputs += _ring(x, y, th, self.angles["robot"], p.robot_range, p, robot)
         if not self.task.sharing:
             near = sum(
-                1 for j in others if math.hypot(self.x[j] - x, self.y[j] - y) < p.count_range
+                1
+                for j in range(self.n)
+                if j != r and math.hypot(self.x[j] - x, self.y[j] - y) < p.count_range
             )
             inputs.append(2.0 * near / (self.n - 1) - 1.0)
             return inputs

@@ -51,11 +51,29 @@ def ray_table(p: SimParams) -> npt.NDArray[np.float32]:
     return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], -1), np.float32)
 
 
+GRID_FROM = 16
+"""Swarms of at least this many robots use the neighbour grid; smaller ones one cell."""
+
+
+def grid_size(p: SimParams, robots: int) -> int:
+    """Cells per side of the neighbour grid: as many as fit with cells at least as wide as the
+    farthest robot-robot interaction (2 r + robot range, or the count range)."""
+    if robots < GRID_FROM:
+        return 1
+    reach = max(2 * p.robot_radius + max(p.robot_range, p.obstacle_range), p.count_range)
+    return max(1, int(np.floor(2 * p.arena_half / reach)))
+
+
 class _Buffers:
     """Per-world state and record arrays, sized for ``worlds`` worlds and ``nodes`` nodes."""
 
-    def __init__(self, worlds: int, robots: int, nodes: int, samples: int) -> None:
+    def __init__(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> None:
         self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
+        self.cells = cells
+        self.grid_start = np.zeros((worlds, cells + 1), np.int32)
+        self.grid_fill = np.zeros((worlds, cells), np.int32)
+        self.grid_items = np.zeros((worlds, robots), np.int32)
+        self.grid_cell = np.zeros((worlds, robots), np.int32)
         self.pose = np.zeros((worlds, robots, 3), np.float32)
         self.energy = np.zeros((worlds, robots), np.float64)
         self.death = np.zeros((worlds, robots), np.int32)
@@ -64,12 +82,13 @@ class _Buffers:
         self.sample = np.zeros((worlds, max(samples, 1), robots, 2), np.float32)
         self.stats = np.zeros((worlds, len(STAT_NAMES)), np.float64)
 
-    def fits(self, worlds: int, robots: int, nodes: int, samples: int) -> bool:
+    def fits(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> bool:
         return (
             worlds <= self.worlds
             and robots == self.robots
             and nodes <= self.nodes
             and samples <= self.samples
+            and cells <= self.cells
         )
 
 
@@ -80,7 +99,16 @@ def _grow(have: int, need: int) -> int:
 class TaichiSimulator:
     """Simulates batches of phenotypes on one task with the fused Taichi kernel."""
 
-    def __init__(self, task: Task, params: SimParams | None = None, arch: str = "cpu") -> None:
+    def __init__(
+        self,
+        task: Task,
+        params: SimParams | None = None,
+        arch: str = "cpu",
+        *,
+        grid: int | None = None,
+    ) -> None:
+        """``grid`` forces the neighbour grid's cells per side (1: all pairs); by default
+        :func:`grid_size` chooses."""
         backend.init(arch)
         from swarmtai.kernels import step  # imported after ti.init, on first use
 
@@ -90,6 +118,7 @@ class TaichiSimulator:
         self._params = pack_params(self.params)
         self._rays = ray_table(self.params)
         self._buffers: _Buffers | None = None
+        self._grid = grid
         self._dummy = {
             "pose": np.zeros((1, 1, 1, 3), np.float32),
             "energy": np.zeros((1, 1, 1), np.float64),
@@ -98,14 +127,20 @@ class TaichiSimulator:
             "charging": np.zeros((1, 1, 1), np.int8),
         }
 
-    def _buffers_for(self, worlds: int, robots: int, nodes: int, samples: int) -> _Buffers:
+    def _buffers_for(
+        self, worlds: int, robots: int, nodes: int, samples: int, cells: int
+    ) -> _Buffers:
         """The buffers, reallocated (geometrically larger) only when this batch does not fit."""
         b = self._buffers
         if b is None or b.robots != robots:
-            b = _Buffers(worlds, robots, nodes, samples)
-        elif not b.fits(worlds, robots, nodes, samples):
+            b = _Buffers(worlds, robots, nodes, samples, cells)
+        elif not b.fits(worlds, robots, nodes, samples, cells):
             b = _Buffers(
-                _grow(b.worlds, worlds), robots, _grow(b.nodes, nodes), _grow(b.samples, samples)
+                _grow(b.worlds, worlds),
+                robots,
+                _grow(b.nodes, nodes),
+                _grow(b.samples, samples),
+                max(b.cells, cells),
             )
         self._buffers = b
         return b
@@ -129,7 +164,10 @@ class TaichiSimulator:
         n_t, n_r, _ = poses.shape
         n_g, n_w = batch.n_genomes, batch.n_genomes * n_t
         n_s = steps // p.sample_every
-        buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s)
+        grid_n = self._grid if self._grid is not None else grid_size(p, n_r)
+        if grid_n < 1:
+            raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
+        buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
         tr = self._trace_arrays(n_w, steps, n_r) if trace else self._dummy
         self._kernel(
             task.sharing,
@@ -159,6 +197,11 @@ class TaichiSimulator:
             buf.values,
             2 * buf.nodes,
             buf.scratch,
+            grid_n,
+            buf.grid_start,
+            buf.grid_fill,
+            buf.grid_items,
+            buf.grid_cell,
             buf.sample,
             buf.stats,
             tr["pose"],

@@ -19,14 +19,19 @@ TASKS: dict[str, type[Aggregation] | type[Sharing]] = {
 }
 
 
-def get_task(name: str) -> Task:
-    """The task called ``name`` with the paper's swarm size; unknown names are a user error."""
-    try:
+MAX_ROBOTS = 1000
+
+
+def get_task(name: str, robots: int | None = None) -> Task:
+    """The task called ``name``, with ``robots`` robots per arena (default: the paper's 7 for
+    aggregation, 5 for sharing); unknown names and sizes below 2 are user errors."""
+    if name not in TASKS:
+        raise SwarmtaiError(f"unknown task '{name}' (choose from {', '.join(sorted(TASKS))})")
+    if robots is None or robots == 0:
         return TASKS[name]()
-    except KeyError:
-        raise SwarmtaiError(
-            f"unknown task '{name}' (choose from {', '.join(sorted(TASKS))})"
-        ) from None
+    if not 2 <= robots <= MAX_ROBOTS:
+        raise SwarmtaiError(f"robots per arena must be 2..{MAX_ROBOTS}, got {robots}")
+    return TASKS[name](n_robots=robots)
 
 
 __all__ = ["TASKS", "Aggregation", "Sharing", "Task", "get_task", "harmonic_mean"]

@@ -15,6 +15,14 @@ from swarmtai.sim.params import SimParams
 MAX_ATTEMPTS = 10_000
 
 
+def separation(params: SimParams, n_robots: int) -> float:
+    """The minimum start distance: the paper's 0.5 m, or for swarms too large to fit that,
+    0.6 sqrt(A / N) with A the area where centres may lie (about a third of the densest
+    packing's spacing, so rejection sampling always succeeds). For 5 and 7 robots it is 0.5 m."""
+    side = 2.0 * (params.arena_half - params.wall_margin)
+    return min(params.min_separation, 0.6 * math.sqrt(side * side / n_robots))
+
+
 def random_poses(
     n_trials: int,
     n_robots: int,
@@ -24,13 +32,13 @@ def random_poses(
     avoid_station: bool,
 ) -> npt.NDArray[np.float64]:
     """(T, R, 3) start poses: centres uniform in the arena at least ``wall_margin`` from the
-    walls, headings uniform in [-pi, pi), every pair of robots at least ``min_separation`` apart
-    (§3.1) and, in the sharing task, as far from the station. Robots are placed one after the
-    other by rejection sampling; a trial that cannot be completed is started over.
+    walls, headings uniform in [-pi, pi), every pair of robots at least :func:`separation`
+    apart (0.5 m, §3.1) and, in the sharing task, as far from the station. Robots are placed
+    one after the other by rejection sampling; a trial that cannot be completed is started over.
     """
     limit = params.arena_half - params.wall_margin
     poses = np.empty((n_trials, n_robots, 3))
-    min_sq = params.min_separation**2
+    min_sq = separation(params, n_robots) ** 2
     for trial in range(n_trials):
         for _ in range(MAX_ATTEMPTS):
             placed: list[tuple[float, float]] = []
@@ -47,7 +55,9 @@ def random_poses(
             if len(placed) == n_robots:
                 break
         else:
-            raise PosesError(f"cannot place {n_robots} robots {params.min_separation} m apart")
+            raise PosesError(
+                f"cannot place {n_robots} robots {separation(params, n_robots):.3f} m apart"
+            )
         poses[trial, :, :2] = placed
         poses[trial, :, 2] = rng.uniform(-math.pi, math.pi, n_robots)
     return poses
