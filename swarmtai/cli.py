@@ -330,6 +330,58 @@ def report(runs_dir: Path, out_dir: Path) -> None:
 
 
 @cli.command()
+@click.option("--preset", "presets_", multiple=True, required=True, help="Repeat for several.")
+@click.option("--seeds", required=True, help="e.g. 0-29 or 0,3,5-7.")
+@click.option("--out", type=click.Path(path_type=Path), default=Path("runs"), show_default=True)
+@click.option("--address", help="Ray cluster address (default: a local Ray instance).")
+@click.option("--cpus-per-run", type=click.FloatRange(min=0.1), default=1.0, show_default=True)
+@click.option("--gpus-per-run", type=click.FloatRange(min=0.0), default=0.0, show_default=True)
+@click.option("--generations", type=click.IntRange(min=1), help="Shortcut for run.generations.")
+@click.option("--population", type=click.IntRange(min=2), help="Shortcut for neat.population.")
+@click.option("--trials", type=click.IntRange(min=1), help="Shortcut for run.trials.")
+@click.option(
+    "--set", "overrides", multiple=True, metavar="SECTION.KEY=VALUE", help="Override any value."
+)
+@click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
+@ARCH
+def sweep(
+    presets_: tuple[str, ...],
+    seeds: str,
+    out: Path,
+    address: str | None,
+    cpus_per_run: float,
+    gpus_per_run: float,
+    generations: int | None,
+    population: int | None,
+    trials: int | None,
+    overrides: tuple[str, ...],
+    as_json: bool,
+    arch: str,
+) -> None:
+    """Run presets x seeds as Ray tasks; a restarted sweep skips finished runs and resumes the
+    unfinished ones."""
+    from swarmtai.sweep import format_rows, parse_seeds
+    from swarmtai.sweep import sweep as run_sweep
+
+    rows = run_sweep(
+        presets_,
+        parse_seeds(seeds),
+        out,
+        overrides=overrides,
+        shortcuts={
+            "run.generations": generations,
+            "neat.population": population,
+            "run.trials": trials,
+        },
+        address=address,
+        cpus_per_run=cpus_per_run,
+        gpus_per_run=gpus_per_run,
+        arch=arch,
+    )
+    click.echo(json.dumps(rows) if as_json else format_rows(rows))
+
+
+@cli.command()
 def presets() -> None:
     """List the presets of experiments.toml with a one-line description."""
     from swarmtai.config import experiments_path, preset_summaries

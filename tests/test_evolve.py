@@ -264,8 +264,7 @@ def test_corrupt_checkpoint_is_an_error_and_destroys_nothing(
     assert _digest(copy) == before
 
 
-def test_resume_continues_a_longer_budget(reference_run: Path, tmp_path: Path) -> None:
-    """A complete run says so; the same run resumed with more generations extends it."""
+def test_resuming_a_complete_run_says_so(reference_run: Path) -> None:
     done = swarmtai("evolve", "--resume", str(reference_run))
     assert done.returncode == 0
     assert "is complete" in done.stdout

@@ -1,0 +1,178 @@
+"""``swarmtai sweep``: many runs (presets x seeds) as Ray tasks.
+
+Every run is an ordinary run directory, ``OUT/PRESET-sSEED``. A sweep that is started again
+skips the runs that are complete, resumes those that were interrupted and starts the rest, so
+restarting a sweep after a crash, a Ctrl-C or a lost node repeats no finished generation. Ray
+runs locally by default, or on a cluster when an address is given. Ray is an optional extra:
+``pip install 'swarmtai[cluster]'``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from swarmtai.errors import SwarmtaiError
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    preset: str
+    seed: int
+    run_dir: Path
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-29``, ``3``, ``0,2,5-7`` -> sorted unique seeds."""
+    seeds: set[int] = set()
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-", 1))
+                if lo > hi or lo < 0:
+                    raise ValueError
+                seeds.update(range(lo, hi + 1))
+            else:
+                value = int(part)
+                if value < 0:
+                    raise ValueError
+                seeds.add(value)
+    except ValueError:
+        raise SwarmtaiError(f"--seeds must look like 0-29 or 0,3,5-7, got '{text}'") from None
+    return sorted(seeds)
+
+
+def status(run_dir: Path, generations: int) -> str:
+    """``done`` (complete), ``resume`` (has a checkpoint) or ``new``."""
+    from swarmtai.runs import read_checkpoint
+
+    if not (run_dir / "config.toml").exists():
+        return "new"
+    checkpoint = read_checkpoint(run_dir)
+    if checkpoint is None:
+        return "new"
+    return "done" if checkpoint["generation"] + 1 >= generations else "resume"
+
+
+def plan(spec: RunSpec, config: Any) -> str:
+    """What the sweep does with one run: ``new``, ``resume`` or ``done``. A run directory that
+    holds another configuration (anything but a longer budget) is an error."""
+    import dataclasses
+
+    from swarmtai.config import Config
+    from swarmtai.runs import read_config_file
+
+    state = status(spec.run_dir, config.run.generations)
+    if state != "new":
+        stored = Config.from_dict(read_config_file(spec.run_dir))
+        budget = dataclasses.replace(stored.run, generations=config.run.generations)
+        if dataclasses.replace(stored, run=budget) != config:
+            raise SwarmtaiError(
+                f"{spec.run_dir} holds a run with another configuration; "
+                "move it away or use another --out"
+            )
+    return state
+
+
+def run_one(config_data: dict[str, Any], run_dir: str, state: str, arch: str) -> dict[str, Any]:
+    """Run, resume or skip one run (inside a Ray worker); return its summary row."""
+    import shutil
+
+    from swarmtai.config import Config
+    from swarmtai.evolve import evolve, write_config
+    from swarmtai.observers import make_observers
+    from swarmtai.runs import read_records
+
+    config = Config.from_dict(config_data)
+    path = Path(run_dir)
+    started = time.perf_counter()
+    if state == "new":
+        if path.exists():
+            shutil.rmtree(path)  # a run that never finished a generation holds nothing
+        path.mkdir(parents=True)
+    elif state == "resume":
+        write_config(path, config)  # the same configuration, possibly a longer budget
+    if state != "done":
+        observers = make_observers(config, path, progress=False)
+        evolve(config, path, arch=arch, resume=state == "resume", observers=observers)
+    records = read_records(path)
+    return {
+        "preset": config.preset,
+        "seed": config.run.seed,
+        "run_dir": str(path),
+        "status": {"done": "skipped (complete)", "resume": "resumed", "new": "ran"}[state],
+        "generations": len(records),
+        "best_so_far": records[-1]["best_so_far"] if records else None,
+        "seconds": time.perf_counter() - started,
+    }
+
+
+def sweep(
+    presets: Sequence[str],
+    seeds: Sequence[int],
+    out: Path,
+    *,
+    overrides: Sequence[str] = (),
+    shortcuts: dict[str, Any] | None = None,
+    address: str | None = None,
+    cpus_per_run: float = 1.0,
+    gpus_per_run: float = 0.0,
+    arch: str = "cpu",
+) -> list[dict[str, Any]]:
+    """Fan the runs out as Ray tasks and wait for all of them; return one row per run."""
+    from swarmtai.config import build_config
+
+    try:
+        import ray
+    except ImportError:
+        raise SwarmtaiError(
+            "sweeps need Ray: pip install 'swarmtai[cluster]' (or pip install ray)"
+        ) from None
+    shortcuts = {k: v for k, v in (shortcuts or {}).items() if v is not None}
+    # everything that can be wrong is found here, before Ray starts
+    specs = [RunSpec(p, s, out / f"{p}-s{s}") for p in presets for s in seeds]
+    configs = [build_config(x.preset, overrides, {**shortcuts, "run.seed": x.seed}) for x in specs]
+    states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
+    threads = max(1, int(cpus_per_run))
+    env = {"TI_CPU_MAX_NUM_THREADS": str(threads), "ENABLE_TAICHI_HEADER_PRINT": "0"}
+    if address is None:
+        ray.init(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
+    else:
+        ray.init(address=address, log_to_driver=False, runtime_env={"env_vars": env})
+    try:
+        task = ray.remote(num_cpus=cpus_per_run, num_gpus=gpus_per_run, max_retries=2)(run_one)
+        futures = [
+            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, arch)
+            for x, c, state in zip(specs, configs, states, strict=True)
+        ]
+        try:
+            rows = ray.get(futures)
+        except ray.exceptions.RayError as exc:
+            last = str(exc).strip().splitlines()[-1]
+            raise SwarmtaiError(f"a run of the sweep failed: {last}") from exc
+    finally:
+        ray.shutdown()
+    return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
+
+
+def format_rows(rows: Sequence[dict[str, Any]]) -> str:
+    """The summary table printed at the end of a sweep."""
+    width = max([len(r["preset"]) for r in rows] + [6])
+    head = f"{'status':<18}  {'gens':>4}  {'best so far':>11}  {'time':>7}"
+    lines = [f"{'preset':<{width}}  {'seed':>4}  {head}"]
+    for r in rows:
+        best = "-" if r["best_so_far"] is None else f"{r['best_so_far']:.4f}"
+        lines.append(
+            f"{r['preset']:<{width}}  {r['seed']:>4}  {r['status']:<18}  {r['generations']:>4}  "
+            f"{best:>11}  {r['seconds']:>6.1f}s"
+        )
+    return "\n".join(lines)
+
+
+def cpu_count() -> int:
+    return os.cpu_count() or 1

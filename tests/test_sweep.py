@@ -1,0 +1,101 @@
+"""`swarmtai sweep` on a local Ray instance (issue 6): runs complete, a restart repeats no
+finished work, a longer budget extends the runs, a different configuration is refused."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from swarmtai.errors import SwarmtaiError
+from swarmtai.sweep import parse_seeds
+
+
+def sweep(out: Path, *extra: str) -> subprocess.CompletedProcess:
+    args = [sys.executable, "-m", "swarmtai.cli", "sweep", "--preset", "smoke-sharing"]
+    args += ["--preset", "smoke-aggregation", "--seeds", "0-1", "--out", str(out), "--json", *extra]
+    return subprocess.run(args, capture_output=True, text=True, env={**os.environ}, timeout=600)
+
+
+def digests(folder: Path) -> dict[str, str]:
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != "run.rrd"
+    }
+
+
+def test_parse_seeds() -> None:
+    assert parse_seeds("0-3") == [0, 1, 2, 3]
+    assert parse_seeds("5,1,2-3") == [1, 2, 3, 5]
+    with pytest.raises(SwarmtaiError, match="--seeds"):
+        parse_seeds("3-1")
+    with pytest.raises(SwarmtaiError, match="--seeds"):
+        parse_seeds("a")
+
+
+def test_sweep_restart_and_extension(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    first = sweep(out, "--generations", "2")
+    assert first.returncode == 0, first.stderr
+    rows = json.loads(first.stdout)
+    assert [(r["preset"], r["seed"], r["status"], r["generations"]) for r in rows] == [
+        ("smoke-aggregation", 0, "ran", 2),
+        ("smoke-aggregation", 1, "ran", 2),
+        ("smoke-sharing", 0, "ran", 2),
+        ("smoke-sharing", 1, "ran", 2),
+    ]
+    before = digests(out)
+    assert {
+        "smoke-sharing-s1/checkpoint.json",
+        "smoke-aggregation-s0/population/gen-0001.npz",
+    } <= set(before)
+    again = sweep(out, "--generations", "2")
+    assert again.returncode == 0, again.stderr
+    assert {r["status"] for r in json.loads(again.stdout)} == {"skipped (complete)"}
+    assert digests(out) == before  # no finished work was done again
+    longer = sweep(out, "--generations", "3")
+    assert longer.returncode == 0, longer.stderr
+    rows = json.loads(longer.stdout)
+    assert {(r["status"], r["generations"]) for r in rows} == {("resumed", 3)}
+    after = digests(out)
+    assert all(
+        after[k] == v
+        for k, v in before.items()
+        if "generations.jsonl" not in k
+        and "checkpoint" not in k
+        and "config" not in k
+        and "archive" not in k
+    )
+    different = sweep(out, "--generations", "3", "--set", "neat.add_node_rate=0.5")
+    assert different.returncode == 2
+    assert different.stderr.startswith("error: ")
+    assert different.stderr.count("\n") == 1
+    assert "holds a run with another configuration" in different.stderr
+
+
+def test_sweep_with_a_bad_preset_fails_before_ray_starts(tmp_path: Path) -> None:
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swarmtai.cli",
+            "sweep",
+            "--preset",
+            "nope",
+            "--seeds",
+            "0",
+            "--out",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    assert done.stderr.startswith("error: unknown preset 'nope'")
+    assert not (tmp_path / "x").exists()
