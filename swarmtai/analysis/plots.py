@@ -75,7 +75,8 @@ def exploration_map(
 
 def som_map(behaviour_map: BehaviourMap, shares: npt.NDArray[np.float64], title: str = ""):
     """The Kohonen map as the paper draws it: each neuron a cell with its behaviour vector as a
-    small line plot, shaded by the share of individuals mapped to it (paper Fig. 3-5)."""
+    small line plot (bars for vectors of up to 4 values), shaded by the share of individuals
+    mapped to it (paper Fig. 3-5)."""
     plt = _pyplot()
     rows, cols = behaviour_map.shape
     fig, axes = plt.subplots(rows, cols, figsize=(1.3 * cols, 1.1 * rows), squeeze=False)
@@ -85,7 +86,11 @@ def som_map(behaviour_map: BehaviourMap, shares: npt.NDArray[np.float64], title:
             ax = axes[r][c]
             share = shares[r * cols + c]
             ax.set_facecolor((1 - 0.6 * share / top,) * 3)
-            ax.plot(behaviour_map.weights[r, c], color="black", linewidth=0.8)
+            vector = behaviour_map.weights[r, c]
+            if vector.size <= 4:  # b_simple, b_extra: one bar per component
+                ax.bar(np.arange(vector.size), vector, color="black", width=0.6)
+            else:  # b_cm, b_cl, b_cmcl: the vector over time
+                ax.plot(vector, color="black", linewidth=0.8)
             ax.set_ylim(-0.05, 1.05)
             ax.set_xticks([])
             ax.set_yticks([])
