@@ -1,29 +1,38 @@
-"""The fused world kernel: every genome x trial x robot, all steps, in one launch.
+"""The fused step of the swarm simulator, in two layouts sharing one body.
 
-Layout (STACK_NOTES.md): the outermost loop runs in parallel over worlds (world ``w`` is genome
-``w // n_trials``, trial ``w % n_trials``); inside it, the time loop and the robots run serially.
-Each world's slots are written by one thread only, so no atomics are used and results are
-bit-identical for any thread count. Robot-robot sensing and collisions look only at robots in
-neighbouring cells of a uniform grid rebuilt every step (one cell for small swarms), so large
-swarms cost O(N) per robot-step instead of O(N^2).
+The per-robot and per-world work of a step (DESIGN.md §2-4, mirrored by
+:mod:`swarmtai.sim.reference`) is written once, as ``ti.func`` bodies:
 
-Per step (DESIGN.md §2-4, mirrored by :mod:`swarmtai.sim.reference`):
+1. sense (:func:`_think`): ray-cast proximity rings, count / station / energy / charging inputs;
+2. network (:func:`_think`): nodes in topological order, recurrent links read the previous
+   step (§5). Node values are flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this
+   step's and the previous step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity``
+   (parity = step % 2), and a link's code ``2 * src + recurrent`` selects its slot by XOR;
+3. act (:func:`_think`): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; ``o2 > 0.5``
+   stops both wheels; the exact arc move is proposed;
+4. collide (:func:`_collide`): the deterministic rule; apply (:func:`_apply`);
+5. settle (:func:`_settle`, sharing): station claim/keep/release, drain, charge, death;
+   statistics in float64, 5 s position samples, optional full trace.
 
-1. sense: ray-cast proximity rings, count / station / energy / charging inputs;
-2. network: nodes in topological order, recurrent links read the previous step (§5). Node
-   values are flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this step's and the
-   previous step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity`` (parity = step % 2);
-3. act: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; ``o2 > 0.5`` stops both wheels;
-4. move: exact arc proposal, then the deterministic collision rule;
-5. energy (sharing): station claim/keep/release, drain, charge, death;
-6. record: float64 accumulators, 5 s position samples, optional full trace.
+Two layouts drive these bodies (the compile-time ``phase`` argument of :func:`run_step`):
 
-All arrays are NumPy arrays passed as ``ti.types.ndarray``: a kernel is specialised on dtype and
-ndim only, so new batch sizes and network sizes never recompile.
+- ``WORLD`` (CPU): one launch runs steps ``t0..t1`` with the outermost loop parallel over worlds
+  (world ``w`` is genome ``w // n_trials``, trial ``w % n_trials``) and the robots and steps serial
+  inside (STACK_NOTES.md: what the CPU backend runs fastest).
+- ``START``, then per step ``THINK`` (parallel over world x robot), ``COLLIDE`` (world x robot)
+  and ``SETTLE`` (per world) (GPU): a GPU needs far more threads than there are worlds.
+
+Each slot has one writer in both layouts, so no atomics are used and the results are
+bit-identical for any thread count and either layout. Robot-robot sensing and collisions look
+only at robots in neighbouring cells of a uniform grid rebuilt every step (one cell for small
+swarms). All arrays are NumPy arrays or Taichi ndarrays passed as ``ti.types.ndarray``: a kernel
+is specialised on dtype and ndim only, so new batch and network sizes never recompile.
 """
 
+from collections import namedtuple
+
 import taichi as ti
-from swarmtai.kernels.geometry import BIG, PI, TWO_PI, arc_move, ray_disc, ray_walls, squash
+from swarmtai.kernels.geometry import PI, TWO_PI, arc_move, ray_disc, ray_walls, squash
 
 f32, f64, i32 = ti.f32, ti.f64, ti.i32
 ND = ti.types.ndarray
@@ -52,13 +61,34 @@ N_PARAMS = 15
 S_VL, S_VR, S_QX, S_QY, S_QTH, S_OLDX, S_OLDY, S_OK = range(8)
 N_SCRATCH = 8
 
+# Slots of the per-world state: station owner (-1: free) and where it began charging.
+W_OWNER, W_ANCHOR_X, W_ANCHOR_Y = range(3)
+N_WORLD = 3
+
 # Statistics slots (must match swarmtai.sim.result.STAT_NAMES).
 ENERGY_SUM, ALIVE_STEPS, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_DISTANCE = range(5)
+
+# Phases (layouts) of run_step.
+WORLD, START, THINK, COLLIDE, SETTLE = range(5)
 
 SECTORS = 8
 N_OUT = 3
 OBS, ROB, STA = 0, 8, 16
 COUNT, ENERGY, CHARGING = 16, 24, 25
+
+Arrays = namedtuple(
+    "Arrays",
+    "params rays init_pose eval_start order bias act conn_start conn_code conn_w pose energy death"
+    " values scratch world grid_start grid_fill grid_items grid_cell samples stats"
+    " tr_pose tr_energy tr_in tr_out tr_charge",
+)
+Consts = namedtuple(
+    "Consts",
+    "n_worlds n_trials n_robots n_inputs sample_every n_obs_rays n_rob_rays n_sta_rays node_stride"
+    " grid_n half rad wheel_base vmax dt obs_range rob_range count_range sta_range emax"
+    " drain_idle drain_motor charge_gain dt64 vmax64 tol_sq rad_sq two_r_sq sta_sq limit"
+    " obs_reach_sq rob_reach_sq sta_reach count_sq rob_ray0 sta_ray0 cell_size",
+)
 
 
 @ti.func
@@ -111,57 +141,299 @@ def _ring(
 
 
 @ti.func
-def _build_grid(
-    pose: ti.template(),
-    w: i32,
-    n_robots: i32,
-    grid_n: i32,
-    cell_size: f32,
-    half: f32,
-    grid_start: ti.template(),
-    grid_fill: ti.template(),
-    grid_items: ti.template(),
-    grid_cell: ti.template(),
-):
+def _build_grid(A: ti.template(), C: ti.template(), w: i32):
     """Bin world ``w``'s robots into a grid_n x grid_n grid of cells at least as wide as the
     farthest interaction (2 r + robot range), by counting sort. A robot then only needs the
     robots of its own and the 8 neighbouring cells; with grid_n = 1 every robot is in one cell
     and the loops visit all pairs. Either way the results are the same."""
-    n_cells = grid_n * grid_n
+    n_cells = C.grid_n * C.grid_n
     for c in range(n_cells + 1):
-        grid_start[w, c] = 0
-    for r in range(n_robots):
-        cx = ti.min(
-            ti.max(ti.cast(ti.floor((pose[w, r, 0] + half) / cell_size), i32), 0), grid_n - 1
-        )
-        cy = ti.min(
-            ti.max(ti.cast(ti.floor((pose[w, r, 1] + half) / cell_size), i32), 0), grid_n - 1
-        )
-        cell = cx * grid_n + cy
-        grid_cell[w, r] = cell
-        grid_start[w, cell + 1] = grid_start[w, cell + 1] + 1
+        A.grid_start[w, c] = 0
+    for r in range(C.n_robots):
+        fx = ti.floor((A.pose[w, r, 0] + C.half) / C.cell_size)
+        fy = ti.floor((A.pose[w, r, 1] + C.half) / C.cell_size)
+        cx = ti.min(ti.max(ti.cast(fx, i32), 0), C.grid_n - 1)
+        cy = ti.min(ti.max(ti.cast(fy, i32), 0), C.grid_n - 1)
+        cell = cx * C.grid_n + cy
+        A.grid_cell[w, r] = cell
+        A.grid_start[w, cell + 1] = A.grid_start[w, cell + 1] + 1
     for c in range(n_cells):
-        grid_start[w, c + 1] = grid_start[w, c + 1] + grid_start[w, c]
-        grid_fill[w, c] = grid_start[w, c]
-    for r in range(n_robots):
-        cell = grid_cell[w, r]
-        grid_items[w, grid_fill[w, cell]] = r
-        grid_fill[w, cell] = grid_fill[w, cell] + 1
+        A.grid_start[w, c + 1] = A.grid_start[w, c + 1] + A.grid_start[w, c]
+        A.grid_fill[w, c] = A.grid_start[w, c]
+    for r in range(C.n_robots):
+        cell = A.grid_cell[w, r]
+        A.grid_items[w, A.grid_fill[w, cell]] = r
+        A.grid_fill[w, cell] = A.grid_fill[w, cell] + 1
+
+
+@ti.func
+def _start(A: ti.template(), C: ti.template(), w: i32, trace: ti.template()):
+    """The start state of world ``w`` (its trial's poses, full energy, zero network state)."""
+    trial = w % C.n_trials
+    for r in range(C.n_robots):
+        for k in ti.static(range(3)):
+            A.pose[w, r, k] = A.init_pose[trial, r, k]
+        A.energy[w, r] = C.emax
+        A.death[w, r] = -1
+        for i in range(C.node_stride):
+            A.values[(w * C.n_robots + r) * C.node_stride + i] = 0.0
+        if ti.static(trace):
+            for k in ti.static(range(3)):
+                A.tr_pose[w, 0, r, k] = A.pose[w, r, k]
+            A.tr_energy[w, 0, r] = C.emax
+    for k in ti.static(range(5)):
+        A.stats[w, k] = 0.0
+    A.world[w, W_OWNER] = -1.0
+    A.world[w, W_ANCHOR_X] = 0.0
+    A.world[w, W_ANCHOR_Y] = 0.0
+    _build_grid(A, C, w)
+
+
+@ti.func
+def _think(
+    A: ti.template(),
+    C: ti.template(),
+    w: i32,
+    r: i32,
+    t: i32,
+    sharing: ti.template(),
+    trace: ti.template(),
+):
+    """Steps 1-3 for robot ``r`` of world ``w`` at step ``t``: sense (from the poses at the
+    start of the step), run the network, set the wheels and propose the move."""
+    g = w // C.n_trials
+    cur = t % 2
+    px = A.pose[w, r, 0]
+    py = A.pose[w, r, 1]
+    th = A.pose[w, r, 2]
+    A.scratch[w, r, S_OLDX] = px
+    A.scratch[w, r, S_OLDY] = py
+    vl = ti.cast(0.0, f32)
+    vr = ti.cast(0.0, f32)
+    if A.death[w, r] < 0:
+        c = ti.cos(th)
+        s = ti.sin(th)
+        obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
+        rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
+        # walls, only when one is within the obstacle sensor's reach
+        reach = C.rad + C.obs_range
+        if C.half - ti.abs(px) < reach or C.half - ti.abs(py) < reach:
+            for k in range(SECTORS * C.n_obs_rays):
+                ux = c * A.rays[k, 0] - s * A.rays[k, 1]
+                uy = s * A.rays[k, 0] + c * A.rays[k, 1]
+                d = ray_walls(px + C.rad * ux, py + C.rad * uy, ux, uy, C.half)
+                i = k // C.n_obs_rays
+                obs[i] = ti.min(obs[i], d)
+        near = 0
+        cell = A.grid_cell[w, r]
+        gx = cell // C.grid_n
+        gy = cell % C.grid_n
+        for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, C.grid_n - 1) + 1):
+            for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, C.grid_n - 1) + 1):
+                nb = cx * C.grid_n + cy
+                for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
+                    j = A.grid_items[w, q]
+                    if j != r:
+                        qx = A.pose[w, j, 0]
+                        qy = A.pose[w, j, 1]
+                        d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
+                        if d_sq < C.count_sq:
+                            near += 1
+                        if d_sq < C.obs_reach_sq:
+                            _ring(
+                                obs, A.rays, 0, C.n_obs_rays, c, s, px, py, C.rad, qx, qy, C.rad_sq
+                            )
+                        if d_sq < C.rob_reach_sq:
+                            _ring(
+                                rob,
+                                A.rays,
+                                C.rob_ray0,
+                                C.n_rob_rays,
+                                c,
+                                s,
+                                px,
+                                py,
+                                C.rad,
+                                qx,
+                                qy,
+                                C.rad_sq,
+                            )
+        # distances -> readings 2 d / range - 1 (DESIGN.md §2)
+        base = (w * C.n_robots + r) * C.node_stride
+        me = base + cur  # slot of node i in this step: me + 2 i
+        for k in ti.static(range(SECTORS)):
+            A.values[me + 2 * (OBS + k)] = 2.0 * obs[k] / C.obs_range - 1.0
+            A.values[me + 2 * (ROB + k)] = 2.0 * rob[k] / C.rob_range - 1.0
+        if ti.static(sharing):
+            sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
+            if px * px + py * py < C.sta_reach * C.sta_reach:
+                _ring(
+                    sta, A.rays, C.sta_ray0, C.n_sta_rays, c, s, px, py, C.rad, 0.0, 0.0, C.sta_sq
+                )
+            for k in ti.static(range(SECTORS)):
+                A.values[me + 2 * (STA + k)] = 2.0 * sta[k] / C.sta_range - 1.0
+            A.values[me + 2 * ENERGY] = ti.cast(2.0 * A.energy[w, r] / C.emax - 1.0, f32)
+            charging = ti.cast(A.world[w, W_OWNER], i32) == r
+            A.values[me + 2 * CHARGING] = 1.0 if charging else -1.0
+        else:
+            A.values[me + 2 * COUNT] = 2.0 * ti.cast(near, f32) / ti.cast(C.n_robots - 1, f32) - 1.0
+        # network (§5): topological order; a link's code is 2 * src + recurrent, so it reads
+        # slot base + code ^ cur: this step's value, or the previous one's
+        for e in range(A.eval_start[g], A.eval_start[g + 1]):
+            total = A.bias[e]
+            for q in range(A.conn_start[e], A.conn_start[e + 1]):
+                total = total + A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
+            A.values[me + 2 * A.order[e]] = squash(A.act[e], total)
+        # actuators (§3.1)
+        o0 = A.values[me + 2 * C.n_inputs]
+        o1 = A.values[me + 2 * (C.n_inputs + 1)]
+        o2 = A.values[me + 2 * (C.n_inputs + 2)]
+        if o2 <= 0.5:
+            vl = (2.0 * o0 - 1.0) * C.vmax
+            vr = (2.0 * o1 - 1.0) * C.vmax
+        if ti.static(trace):
+            for i in range(C.n_inputs):
+                A.tr_in[w, t, r, i] = A.values[me + 2 * i]
+            for i in ti.static(range(N_OUT)):
+                A.tr_out[w, t, r, i] = A.values[me + 2 * (C.n_inputs + i)]
+    qx, qy, qth = arc_move(px, py, th, vl, vr, C.wheel_base, C.dt)
+    A.scratch[w, r, S_VL] = vl
+    A.scratch[w, r, S_VR] = vr
+    A.scratch[w, r, S_QX] = qx
+    A.scratch[w, r, S_QY] = qy
+    A.scratch[w, r, S_QTH] = qth
+
+
+@ti.func
+def _collide(A: ti.template(), C: ti.template(), w: i32, r: i32):
+    """Step 4: accept robot ``r``'s proposal only if it overlaps no wall and neither the
+    previous nor the proposed position of any other robot (DESIGN.md §2)."""
+    qx = A.scratch[w, r, S_QX]
+    qy = A.scratch[w, r, S_QY]
+    ok = 1
+    if ti.abs(qx) > C.limit or ti.abs(qy) > C.limit:
+        ok = 0
+    cell = A.grid_cell[w, r]
+    gx = cell // C.grid_n
+    gy = cell % C.grid_n
+    for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, C.grid_n - 1) + 1):
+        for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, C.grid_n - 1) + 1):
+            nb = cx * C.grid_n + cy
+            for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
+                j = A.grid_items[w, q]
+                if j != r and ok == 1:
+                    ax = qx - A.pose[w, j, 0]
+                    ay = qy - A.pose[w, j, 1]
+                    bx = qx - A.scratch[w, j, S_QX]
+                    by = qy - A.scratch[w, j, S_QY]
+                    if ax * ax + ay * ay < C.two_r_sq or bx * bx + by * by < C.two_r_sq:
+                        ok = 0
+    A.scratch[w, r, S_OK] = ti.cast(ok, f32)
+
+
+@ti.func
+def _settle(
+    A: ti.template(), C: ti.template(), w: i32, t: i32, sharing: ti.template(), trace: ti.template()
+):
+    """Steps 4-6 of world ``w`` after every robot's collision check: apply the moves, then
+    (sharing) the station, energy and deaths, and record."""
+    for r in range(C.n_robots):
+        if A.scratch[w, r, S_OK] > 0.5:
+            A.pose[w, r, 0] = A.scratch[w, r, S_QX]
+            A.pose[w, r, 1] = A.scratch[w, r, S_QY]
+        A.pose[w, r, 2] = A.scratch[w, r, S_QTH]
+    owner = ti.cast(A.world[w, W_OWNER], i32)
+    if ti.static(sharing):
+        # ---- 5: station, charging, drain, death (§4.1)
+        anchor_x = ti.cast(A.world[w, W_ANCHOR_X], f32)
+        anchor_y = ti.cast(A.world[w, W_ANCHOR_Y], f32)
+        released = -1
+        if owner >= 0:
+            ox = A.pose[w, owner, 0]
+            oy = A.pose[w, owner, 1]
+            on_station = ox * ox + oy * oy <= C.sta_sq
+            moved = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
+            if not (A.death[w, owner] < 0 and on_station and moved <= C.tol_sq):
+                released = owner
+                owner = -1
+        if owner < 0:
+            for r in range(C.n_robots):
+                if owner < 0 and r != released and A.death[w, r] < 0:
+                    x = A.pose[w, r, 0]
+                    y = A.pose[w, r, 1]
+                    mx = x - A.scratch[w, r, S_OLDX]
+                    my = y - A.scratch[w, r, S_OLDY]
+                    if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.sta_sq:
+                        owner = r
+                        anchor_x = x
+                        anchor_y = y
+        n_alive = 0
+        step_energy = ti.cast(0.0, f64)
+        step_speed = ti.cast(0.0, f64)
+        step_dist = ti.cast(0.0, f64)
+        for r in range(C.n_robots):
+            if A.death[w, r] < 0:
+                vl64 = ti.cast(A.scratch[w, r, S_VL], f64)
+                vr64 = ti.cast(A.scratch[w, r, S_VR], f64)
+                speeds = (ti.abs(vl64) + ti.abs(vr64)) / (2.0 * C.vmax64)
+                e_new = A.energy[w, r] - (C.drain_idle + C.drain_motor * speeds) * C.dt64
+                if owner == r:
+                    e_new = e_new + C.charge_gain
+                e_new = ti.min(e_new, C.emax)
+                if e_new <= 0.0:
+                    e_new = 0.0
+                    A.death[w, r] = t + 1
+                    if owner == r:
+                        owner = -1
+                else:
+                    n_alive += 1
+                    x = ti.cast(A.pose[w, r, 0], f64)
+                    y = ti.cast(A.pose[w, r, 1], f64)
+                    step_energy = step_energy + e_new
+                    step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64)) / C.vmax64
+                    step_dist = step_dist + ti.sqrt(x * x + y * y)
+                A.energy[w, r] = e_new
+        # ---- 6: statistics (Eq. 6-8); dead robots hold 0 energy
+        A.stats[w, ENERGY_SUM] = A.stats[w, ENERGY_SUM] + step_energy
+        if n_alive > 0:
+            inv = 1.0 / ti.cast(n_alive, f64)
+            A.stats[w, ALIVE_STEPS] = A.stats[w, ALIVE_STEPS] + 1.0
+            A.stats[w, ALIVE_ENERGY] = A.stats[w, ALIVE_ENERGY] + step_energy * inv
+            A.stats[w, ALIVE_SPEED] = A.stats[w, ALIVE_SPEED] + step_speed * inv
+            A.stats[w, ALIVE_DISTANCE] = A.stats[w, ALIVE_DISTANCE] + step_dist * inv
+        A.world[w, W_OWNER] = ti.cast(owner, f64)
+        A.world[w, W_ANCHOR_X] = ti.cast(anchor_x, f64)
+        A.world[w, W_ANCHOR_Y] = ti.cast(anchor_y, f64)
+    if (t + 1) % C.sample_every == 0:
+        i_s = (t + 1) // C.sample_every - 1
+        for r in range(C.n_robots):
+            A.samples[w, i_s, r, 0] = A.pose[w, r, 0]
+            A.samples[w, i_s, r, 1] = A.pose[w, r, 1]
+    if ti.static(trace):
+        for r in range(C.n_robots):
+            for k in ti.static(range(3)):
+                A.tr_pose[w, t + 1, r, k] = A.pose[w, r, k]
+            A.tr_energy[w, t + 1, r] = A.energy[w, r]
+            A.tr_charge[w, t, r] = ti.cast(1 if owner == r else 0, ti.i8)
 
 
 @ti.kernel
-def run_worlds(
+def run_step(
     sharing: ti.template(),
     trace: ti.template(),
+    phase: ti.template(),
+    t0: i32,
+    t1: i32,
     n_worlds: i32,
     n_trials: i32,
     n_robots: i32,
     n_inputs: i32,
-    n_steps: i32,
     sample_every: i32,
     n_obs_rays: i32,
     n_rob_rays: i32,
     n_sta_rays: i32,
+    node_stride: i32,
+    grid_n: i32,
     params: ND(dtype=f64, ndim=1),
     rays: ND(dtype=f32, ndim=2),
     init_pose: ND(dtype=f32, ndim=3),
@@ -176,9 +448,8 @@ def run_worlds(
     energy: ND(dtype=f64, ndim=2),
     death: ND(dtype=i32, ndim=2),
     values: ND(dtype=f32, ndim=1),
-    node_stride: i32,
     scratch: ND(dtype=f32, ndim=3),
-    grid_n: i32,
+    world: ND(dtype=f64, ndim=2),
     grid_start: ND(dtype=i32, ndim=2),
     grid_fill: ND(dtype=i32, ndim=2),
     grid_items: ND(dtype=i32, ndim=2),
@@ -191,7 +462,41 @@ def run_worlds(
     tr_out: ND(dtype=f32, ndim=4),
     tr_charge: ND(dtype=ti.i8, ndim=3),
 ):
-    """Simulate ``n_worlds`` worlds for ``n_steps`` steps (see the module docstring)."""
+    """Run ``phase`` of the step for ``n_worlds`` worlds (see the module docstring): WORLD runs
+    steps ``t0 .. t1 - 1`` (starting the worlds when ``t0 == 0``); START, THINK, COLLIDE and
+    SETTLE run one phase of step ``t0`` in the robot-parallel layout."""
+    A = ti.static(
+        Arrays(
+            params,
+            rays,
+            init_pose,
+            eval_start,
+            order,
+            bias,
+            act,
+            conn_start,
+            conn_code,
+            conn_w,
+            pose,
+            energy,
+            death,
+            values,
+            scratch,
+            world,
+            grid_start,
+            grid_fill,
+            grid_items,
+            grid_cell,
+            samples,
+            stats,
+            tr_pose,
+            tr_energy,
+            tr_in,
+            tr_out,
+            tr_charge,
+        )
+    )
+    # every constant is bound to a local once, so no use re-reads params or recomputes it
     half = ti.cast(params[P_HALF], f32)
     rad = ti.cast(params[P_RADIUS], f32)
     wheel_base = ti.cast(params[P_WHEEL_BASE], f32)
@@ -217,272 +522,88 @@ def run_worlds(
     rob_reach_sq = (2.0 * rad + rob_range) * (2.0 * rad + rob_range)
     sta_reach = rad + sta_range + sta_radius
     count_sq = count_range * count_range
-    cell_size = 2.0 * half / ti.cast(grid_n, f32)
     rob_ray0 = SECTORS * n_obs_rays
-    sta_ray0 = rob_ray0 + SECTORS * n_rob_rays
-
-    # small blocks of worlds per task balance the threads when worlds are few (a few hundred)
-    ti.loop_config(block_dim=8)
-    for w in range(n_worlds):
-        g = w // n_trials
-        trial = w % n_trials
-        e0 = eval_start[g]
-        e1 = eval_start[g + 1]
-        # ---- start state
-        for r in range(n_robots):
-            for k in ti.static(range(3)):
-                pose[w, r, k] = init_pose[trial, r, k]
-            energy[w, r] = emax
-            death[w, r] = -1
-            for i in range(node_stride):
-                values[(w * n_robots + r) * node_stride + i] = 0.0
-            if ti.static(trace):
-                for k in ti.static(range(3)):
-                    tr_pose[w, 0, r, k] = pose[w, r, k]
-                tr_energy[w, 0, r] = emax
-        for k in ti.static(range(5)):
-            stats[w, k] = 0.0
-        energy_sum = ti.cast(0.0, f64)
-        alive_steps = ti.cast(0.0, f64)
-        alive_energy = ti.cast(0.0, f64)
-        alive_speed = ti.cast(0.0, f64)
-        alive_dist = ti.cast(0.0, f64)
-        owner = -1
-        anchor_x = ti.cast(0.0, f32)
-        anchor_y = ti.cast(0.0, f32)
-
-        for t in range(n_steps):
-            cur = t % 2
-            if grid_n > 1 or t == 0:  # with one cell the list never changes
-                _build_grid(
-                    pose,
-                    w,
-                    n_robots,
-                    grid_n,
-                    cell_size,
-                    half,
-                    grid_start,
-                    grid_fill,
-                    grid_items,
-                    grid_cell,
-                )
-            # ---- 1-3: sense, think, act (from the poses at the start of the step)
-            for r in range(n_robots):
-                px = pose[w, r, 0]
-                py = pose[w, r, 1]
-                th = pose[w, r, 2]
-                scratch[w, r, S_OLDX] = px
-                scratch[w, r, S_OLDY] = py
-                vl = ti.cast(0.0, f32)
-                vr = ti.cast(0.0, f32)
-                if death[w, r] < 0:
-                    c = ti.cos(th)
-                    s = ti.sin(th)
-                    obs = ti.Vector([obs_range] * SECTORS, dt=f32)
-                    rob = ti.Vector([rob_range] * SECTORS, dt=f32)
-                    # walls, only when one is within the obstacle sensor's reach
-                    if half - ti.abs(px) < rad + obs_range or half - ti.abs(py) < rad + obs_range:
-                        for k in range(SECTORS * n_obs_rays):
-                            ux = c * rays[k, 0] - s * rays[k, 1]
-                            uy = s * rays[k, 0] + c * rays[k, 1]
-                            d = ray_walls(px + rad * ux, py + rad * uy, ux, uy, half)
-                            i = k // n_obs_rays
-                            obs[i] = ti.min(obs[i], d)
-                    near = 0
-                    cell = grid_cell[w, r]
-                    gx = cell // grid_n
-                    gy = cell % grid_n
-                    for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, grid_n - 1) + 1):
-                        for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, grid_n - 1) + 1):
-                            nb = cx * grid_n + cy
-                            for q in range(grid_start[w, nb], grid_start[w, nb + 1]):
-                                j = grid_items[w, q]
-                                if j != r:
-                                    qx = pose[w, j, 0]
-                                    qy = pose[w, j, 1]
-                                    d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
-                                    if d_sq < count_sq:
-                                        near += 1
-                                    if d_sq < obs_reach_sq:
-                                        _ring(
-                                            obs,
-                                            rays,
-                                            0,
-                                            n_obs_rays,
-                                            c,
-                                            s,
-                                            px,
-                                            py,
-                                            rad,
-                                            qx,
-                                            qy,
-                                            rad_sq,
-                                        )
-                                    if d_sq < rob_reach_sq:
-                                        _ring(
-                                            rob,
-                                            rays,
-                                            rob_ray0,
-                                            n_rob_rays,
-                                            c,
-                                            s,
-                                            px,
-                                            py,
-                                            rad,
-                                            qx,
-                                            qy,
-                                            rad_sq,
-                                        )
-                    # distances -> readings 2 d / range - 1 (DESIGN.md §2)
-                    base = (w * n_robots + r) * node_stride
-                    me = base + cur  # slot of node i in this step: me + 2 i
-                    for k in ti.static(range(SECTORS)):
-                        values[me + 2 * (OBS + k)] = 2.0 * obs[k] / obs_range - 1.0
-                        values[me + 2 * (ROB + k)] = 2.0 * rob[k] / rob_range - 1.0
-                    if ti.static(sharing):
-                        sta = ti.Vector([sta_range] * SECTORS, dt=f32)
-                        if px * px + py * py < sta_reach * sta_reach:
-                            _ring(
-                                sta, rays, sta_ray0, n_sta_rays, c, s, px, py, rad, 0.0, 0.0, sta_sq
-                            )
-                        for k in ti.static(range(SECTORS)):
-                            values[me + 2 * (STA + k)] = 2.0 * sta[k] / sta_range - 1.0
-                        values[me + 2 * ENERGY] = ti.cast(2.0 * energy[w, r] / emax - 1.0, f32)
-                        values[me + 2 * CHARGING] = 1.0 if owner == r else -1.0
-                    else:
-                        values[me + 2 * COUNT] = (
-                            2.0 * ti.cast(near, f32) / ti.cast(n_robots - 1, f32) - 1.0
-                        )
-                    # network (§5): topological order; a link's code is 2 * src + recurrent, so
-                    # it reads slot base + code ^ cur: this step's value, or the previous one's
-                    for e in range(e0, e1):
-                        total = bias[e]
-                        for q in range(conn_start[e], conn_start[e + 1]):
-                            total = total + conn_w[q] * values[base + (conn_code[q] ^ cur)]
-                        values[me + 2 * order[e]] = squash(act[e], total)
-                    # actuators (§3.1)
-                    o0 = values[me + 2 * n_inputs]
-                    o1 = values[me + 2 * (n_inputs + 1)]
-                    o2 = values[me + 2 * (n_inputs + 2)]
-                    if o2 <= 0.5:
-                        vl = (2.0 * o0 - 1.0) * vmax
-                        vr = (2.0 * o1 - 1.0) * vmax
-                    if ti.static(trace):
-                        for i in range(n_inputs):
-                            tr_in[w, t, r, i] = values[me + 2 * i]
-                        for i in ti.static(range(N_OUT)):
-                            tr_out[w, t, r, i] = values[me + 2 * (n_inputs + i)]
-                qx, qy, qth = arc_move(px, py, th, vl, vr, wheel_base, dt)
-                scratch[w, r, S_VL] = vl
-                scratch[w, r, S_VR] = vr
-                scratch[w, r, S_QX] = qx
-                scratch[w, r, S_QY] = qy
-                scratch[w, r, S_QTH] = qth
-            # ---- 4: deterministic collision rule (DESIGN.md §2)
-            for r in range(n_robots):
-                qx = scratch[w, r, S_QX]
-                qy = scratch[w, r, S_QY]
-                ok = 1
-                if ti.abs(qx) > limit or ti.abs(qy) > limit:
-                    ok = 0
-                cell = grid_cell[w, r]
-                gx = cell // grid_n
-                gy = cell % grid_n
-                for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, grid_n - 1) + 1):
-                    for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, grid_n - 1) + 1):
-                        nb = cx * grid_n + cy
-                        for q in range(grid_start[w, nb], grid_start[w, nb + 1]):
-                            j = grid_items[w, q]
-                            if j != r and ok == 1:
-                                ax = qx - pose[w, j, 0]
-                                ay = qy - pose[w, j, 1]
-                                bx = qx - scratch[w, j, S_QX]
-                                by = qy - scratch[w, j, S_QY]
-                                if ax * ax + ay * ay < two_r_sq or bx * bx + by * by < two_r_sq:
-                                    ok = 0
-                scratch[w, r, S_OK] = ti.cast(ok, f32)
-            for r in range(n_robots):
-                if scratch[w, r, S_OK] > 0.5:
-                    pose[w, r, 0] = scratch[w, r, S_QX]
-                    pose[w, r, 1] = scratch[w, r, S_QY]
-                pose[w, r, 2] = scratch[w, r, S_QTH]
-            # ---- 5: station, charging, drain, death (§4.1)
-            if ti.static(sharing):
-                released = -1
-                if owner >= 0:
-                    ox = pose[w, owner, 0]
-                    oy = pose[w, owner, 1]
-                    on_station = ox * ox + oy * oy <= sta_sq
-                    still = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (
-                        oy - anchor_y
-                    ) <= tol_sq
-                    if not (death[w, owner] < 0 and on_station and still):
-                        released = owner
-                        owner = -1
-                if owner < 0:
-                    for r in range(n_robots):
-                        if owner < 0 and r != released and death[w, r] < 0:
-                            x = pose[w, r, 0]
-                            y = pose[w, r, 1]
-                            mx = x - scratch[w, r, S_OLDX]
-                            my = y - scratch[w, r, S_OLDY]
-                            if mx * mx + my * my < tol_sq and x * x + y * y <= sta_sq:
-                                owner = r
-                                anchor_x = x
-                                anchor_y = y
-                n_alive = 0
-                step_energy = ti.cast(0.0, f64)
-                step_speed = ti.cast(0.0, f64)
-                step_dist = ti.cast(0.0, f64)
+    sta_ray0 = SECTORS * (n_obs_rays + n_rob_rays)
+    cell_size = 2.0 * half / ti.cast(grid_n, f32)
+    C = ti.static(
+        Consts(
+            n_worlds,
+            n_trials,
+            n_robots,
+            n_inputs,
+            sample_every,
+            n_obs_rays,
+            n_rob_rays,
+            n_sta_rays,
+            node_stride,
+            grid_n,
+            half,
+            rad,
+            wheel_base,
+            vmax,
+            dt,
+            obs_range,
+            rob_range,
+            count_range,
+            sta_range,
+            emax,
+            drain_idle,
+            drain_motor,
+            charge_gain,
+            dt64,
+            vmax64,
+            tol_sq,
+            rad_sq,
+            two_r_sq,
+            sta_sq,
+            limit,
+            obs_reach_sq,
+            rob_reach_sq,
+            sta_reach,
+            count_sq,
+            rob_ray0,
+            sta_ray0,
+            cell_size,
+        )
+    )
+    if ti.static(phase == WORLD):
+        # small blocks of worlds per task balance the threads when worlds are few (a few hundred)
+        ti.loop_config(block_dim=8)
+        for w in range(n_worlds):
+            if t0 == 0:
+                _start(A, C, w, trace)
+            for t in range(t0, t1):
+                if grid_n > 1 and t > 0:  # with one cell the list never changes
+                    _build_grid(A, C, w)
                 for r in range(n_robots):
-                    if death[w, r] < 0:
-                        vl64 = ti.cast(scratch[w, r, S_VL], f64)
-                        vr64 = ti.cast(scratch[w, r, S_VR], f64)
-                        spent = (
-                            drain_idle
-                            + drain_motor * (ti.abs(vl64) + ti.abs(vr64)) / (2.0 * vmax64)
-                        ) * dt64
-                        e_new = energy[w, r] - spent
-                        if owner == r:
-                            e_new = e_new + charge_gain
-                        e_new = ti.min(e_new, emax)
-                        if e_new <= 0.0:
-                            e_new = 0.0
-                            death[w, r] = t + 1
-                            if owner == r:
-                                owner = -1
-                        else:
-                            n_alive += 1
-                            x = ti.cast(pose[w, r, 0], f64)
-                            y = ti.cast(pose[w, r, 1], f64)
-                            step_energy = step_energy + e_new
-                            step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64)) / vmax64
-                            step_dist = step_dist + ti.sqrt(x * x + y * y)
-                        energy[w, r] = e_new
-                # ---- 6: statistics (Eq. 6-8); dead robots hold 0 energy
-                energy_sum = energy_sum + step_energy
-                if n_alive > 0:
-                    inv = 1.0 / ti.cast(n_alive, f64)
-                    alive_steps = alive_steps + 1.0
-                    alive_energy = alive_energy + step_energy * inv
-                    alive_speed = alive_speed + step_speed * inv
-                    alive_dist = alive_dist + step_dist * inv
-            if (t + 1) % sample_every == 0:
-                i_s = (t + 1) // sample_every - 1
+                    _think(A, C, w, r, t, sharing, trace)
                 for r in range(n_robots):
-                    samples[w, i_s, r, 0] = pose[w, r, 0]
-                    samples[w, i_s, r, 1] = pose[w, r, 1]
-            if ti.static(trace):
-                for r in range(n_robots):
-                    for k in ti.static(range(3)):
-                        tr_pose[w, t + 1, r, k] = pose[w, r, k]
-                    tr_energy[w, t + 1, r] = energy[w, r]
-                    tr_charge[w, t, r] = ti.cast(1 if owner == r else 0, ti.i8)
-        stats[w, ENERGY_SUM] = energy_sum
-        stats[w, ALIVE_STEPS] = alive_steps
-        stats[w, ALIVE_ENERGY] = alive_energy
-        stats[w, ALIVE_SPEED] = alive_speed
-        stats[w, ALIVE_DISTANCE] = alive_dist
+                    _collide(A, C, w, r)
+                _settle(A, C, w, t, sharing, trace)
+    if ti.static(phase == START):
+        for w in range(n_worlds):
+            _start(A, C, w, trace)
+    if ti.static(phase == THINK):
+        for i in range(n_worlds * n_robots):
+            _think(A, C, i // n_robots, i % n_robots, t0, sharing, trace)
+    if ti.static(phase == COLLIDE):
+        for i in range(n_worlds * n_robots):
+            _collide(A, C, i // n_robots, i % n_robots)
+    if ti.static(phase == SETTLE):
+        for w in range(n_worlds):
+            _settle(A, C, w, t0, sharing, trace)
+            if grid_n > 1:
+                _build_grid(A, C, w)  # for the next step
 
 
-__all__ = ["BIG", "N_PARAMS", "N_SCRATCH", "run_worlds"]
+__all__ = [
+    "COLLIDE",
+    "N_PARAMS",
+    "N_SCRATCH",
+    "N_WORLD",
+    "SETTLE",
+    "START",
+    "THINK",
+    "WORLD",
+    "run_step",
+]

@@ -36,15 +36,15 @@ def test_same_batch_twice_is_bit_identical(taichi_sims) -> None:
 
 def test_new_batches_do_not_recompile(taichi_sims) -> None:
     """Different genome counts, network sizes and trial counts reuse the compiled kernel."""
-    from swarmtai.kernels.step import run_worlds
+    from swarmtai.kernels.step import run_step
 
     sim = taichi_sims["aggregation"]
     sim.run(*_batch(sim, 2, 3, 2), steps=60)
-    compiled = len(run_worlds._primal.compiled_kernels)
+    compiled = len(run_step._primal.compiled_kernels)
     sim.run(*_batch(sim, 3, 9, 4), steps=120)
     rng = np.random.default_rng(0)
     sim.run([compile_genome(fully_connected(17, 3, rng))], _batch(sim, 4, 1, 1)[1], steps=60)
-    assert len(run_worlds._primal.compiled_kernels) == compiled
+    assert len(run_step._primal.compiled_kernels) == compiled
 
 
 def _evaluate_in_subprocess(threads: str | None) -> str:

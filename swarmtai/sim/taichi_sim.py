@@ -1,13 +1,20 @@
-"""The Taichi simulator: builds a batch's arrays, launches the fused kernel, returns records.
+"""The Taichi simulator: builds a batch's arrays, launches the step kernel, returns records.
 
 Buffers are allocated once at capacity and grown geometrically when a larger batch arrives, so a
-new generation of the same task reuses them; the kernel takes NumPy arrays as ndarrays and so is
-never recompiled for a new batch or network size (STACK_NOTES.md).
+new generation of the same task reuses them; the kernel takes arrays as ndarrays and so is never
+recompiled for a new batch or network size (STACK_NOTES.md).
+
+Two layouts (``kernels/step.py``): on the CPU one launch runs all steps, parallel over worlds,
+on NumPy arrays the kernel reads in place; on a GPU the robot-parallel layout runs three
+launches per step on Taichi ndarrays that stay on the device until the batch is done. Both give
+the same results (``tests/test_layouts.py``); ``layout=`` and ``device_arrays=`` choose
+explicitly.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -65,22 +72,27 @@ def grid_size(p: SimParams, robots: int) -> int:
 
 
 class _Buffers:
-    """Per-world state and record arrays, sized for ``worlds`` worlds and ``nodes`` nodes."""
+    """Per-world state and record arrays for ``worlds`` worlds and ``nodes`` nodes per network,
+    as NumPy arrays or, with ``device``, Taichi ndarrays."""
 
-    def __init__(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> None:
+    def __init__(
+        self, worlds: int, robots: int, nodes: int, samples: int, cells: int, device: bool
+    ) -> None:
         self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
-        self.cells = cells
-        self.grid_start = np.zeros((worlds, cells + 1), np.int32)
-        self.grid_fill = np.zeros((worlds, cells), np.int32)
-        self.grid_items = np.zeros((worlds, robots), np.int32)
-        self.grid_cell = np.zeros((worlds, robots), np.int32)
-        self.pose = np.zeros((worlds, robots, 3), np.float32)
-        self.energy = np.zeros((worlds, robots), np.float64)
-        self.death = np.zeros((worlds, robots), np.int32)
-        self.values = np.zeros(worlds * robots * 2 * nodes, np.float32)
-        self.scratch = np.zeros((worlds, robots, 8), np.float32)
-        self.sample = np.zeros((worlds, max(samples, 1), robots, 2), np.float32)
-        self.stats = np.zeros((worlds, len(STAT_NAMES)), np.float64)
+        self.cells, self.device = cells, device
+        make = _device_zeros if device else np.zeros
+        self.pose = make((worlds, robots, 3), np.float32)
+        self.energy = make((worlds, robots), np.float64)
+        self.death = make((worlds, robots), np.int32)
+        self.values = make((worlds * robots * 2 * nodes,), np.float32)
+        self.scratch = make((worlds, robots, 8), np.float32)
+        self.world = make((worlds, 3), np.float64)
+        self.grid_start = make((worlds, cells + 1), np.int32)
+        self.grid_fill = make((worlds, cells), np.int32)
+        self.grid_items = make((worlds, robots), np.int32)
+        self.grid_cell = make((worlds, robots), np.int32)
+        self.sample = make((worlds, max(samples, 1), robots, 2), np.float32)
+        self.stats = make((worlds, len(STAT_NAMES)), np.float64)
 
     def fits(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> bool:
         return (
@@ -92,12 +104,32 @@ class _Buffers:
         )
 
 
+TI_DTYPES = {"float32": "f32", "float64": "f64", "int32": "i32", "int8": "i8"}
+
+
+def _device_zeros(shape: tuple[int, ...], dtype: type) -> Any:
+    import taichi as ti
+
+    return ti.ndarray(getattr(ti, TI_DTYPES[np.dtype(dtype).name]), shape)
+
+
+def _to_device(array: npt.NDArray[Any]) -> Any:
+    """A Taichi ndarray holding a copy of ``array``."""
+    out = _device_zeros(array.shape, array.dtype)
+    out.from_numpy(np.ascontiguousarray(array))
+    return out
+
+
+def _host(array: Any) -> npt.NDArray[Any]:
+    return array if isinstance(array, np.ndarray) else array.to_numpy()
+
+
 def _grow(have: int, need: int) -> int:
     return have if need <= have else max(need, 2 * have)
 
 
 class TaichiSimulator:
-    """Simulates batches of phenotypes on one task with the fused Taichi kernel."""
+    """Simulates batches of phenotypes on one task with the Taichi step kernel."""
 
     def __init__(
         self,
@@ -106,26 +138,28 @@ class TaichiSimulator:
         arch: str = "cpu",
         *,
         grid: int | None = None,
+        layout: str = "auto",
+        device_arrays: bool | None = None,
     ) -> None:
-        """``grid`` forces the neighbour grid's cells per side (1: all pairs); by default
-        :func:`grid_size` chooses."""
+        """``grid`` forces the neighbour grid's cells per side (1: all pairs; by default
+        :func:`grid_size` chooses); ``layout`` is ``world``, ``robot`` or ``auto`` (world on the
+        CPU, robot on a GPU); ``device_arrays`` keeps the state in Taichi ndarrays (default: on
+        a GPU)."""
         backend.init(arch)
         from swarmtai.kernels import step  # imported after ti.init, on first use
 
-        self._kernel = step.run_worlds
+        if layout not in ("auto", "world", "robot"):
+            raise ValueError(f"unknown layout {layout!r}")
+        self._step = step
         self.task = task
         self.params = params or SimParams()
+        self.arch = arch
+        self.layout = ("world" if arch == "cpu" else "robot") if layout == "auto" else layout
+        self.device = arch != "cpu" if device_arrays is None else device_arrays
         self._params = pack_params(self.params)
         self._rays = ray_table(self.params)
         self._buffers: _Buffers | None = None
         self._grid = grid
-        self._dummy = {
-            "pose": np.zeros((1, 1, 1, 3), np.float32),
-            "energy": np.zeros((1, 1, 1), np.float64),
-            "inputs": np.zeros((1, 1, 1, 1), np.float32),
-            "outputs": np.zeros((1, 1, 1, 1), np.float32),
-            "charging": np.zeros((1, 1, 1), np.int8),
-        }
 
     def _buffers_for(
         self, worlds: int, robots: int, nodes: int, samples: int, cells: int
@@ -133,7 +167,7 @@ class TaichiSimulator:
         """The buffers, reallocated (geometrically larger) only when this batch does not fit."""
         b = self._buffers
         if b is None or b.robots != robots:
-            b = _Buffers(worlds, robots, nodes, samples, cells)
+            b = _Buffers(worlds, robots, nodes, samples, cells, self.device)
         elif not b.fits(worlds, robots, nodes, samples, cells):
             b = _Buffers(
                 _grow(b.worlds, worlds),
@@ -141,6 +175,7 @@ class TaichiSimulator:
                 _grow(b.nodes, nodes),
                 _grow(b.samples, samples),
                 max(b.cells, cells),
+                self.device,
             )
         self._buffers = b
         return b
@@ -168,19 +203,7 @@ class TaichiSimulator:
         if grid_n < 1:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
-        tr = self._trace_arrays(n_w, steps, n_r) if trace else self._dummy
-        self._kernel(
-            task.sharing,
-            trace,
-            n_w,
-            n_t,
-            n_r,
-            task.n_inputs,
-            steps,
-            p.sample_every,
-            p.obstacle_rays,
-            p.robot_rays,
-            p.station_rays,
+        inputs = [
             self._params,
             self._rays,
             np.ascontiguousarray(poses, np.float32),
@@ -191,13 +214,30 @@ class TaichiSimulator:
             batch.conn_start,
             (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
             batch.conn_weight,
+        ]
+        if self.device:
+            inputs = [_to_device(x) for x in inputs]
+        tr = self._trace_arrays(n_w, steps, n_r, trace)
+        scalars = [
+            n_w,
+            n_t,
+            n_r,
+            task.n_inputs,
+            p.sample_every,
+            p.obstacle_rays,
+            p.robot_rays,
+            p.station_rays,
+            2 * buf.nodes,
+            grid_n,
+        ]
+        arrays = [
+            *inputs,
             buf.pose,
             buf.energy,
             buf.death,
             buf.values,
-            2 * buf.nodes,
             buf.scratch,
-            grid_n,
+            buf.world,
             buf.grid_start,
             buf.grid_fill,
             buf.grid_items,
@@ -209,33 +249,59 @@ class TaichiSimulator:
             tr["inputs"],
             tr["outputs"],
             tr["charging"],
-        )
+        ]
+        kernel, k = self._step.run_step, self._step
+
+        def launch(phase: int, t0: int, t1: int) -> None:
+            kernel(task.sharing, trace, phase, t0, t1, *scalars, *arrays)
+
+        if self.layout == "world":
+            launch(k.WORLD, 0, steps)
+        else:
+            launch(k.START, 0, 0)
+            for t in range(steps):
+                launch(k.THINK, t, t + 1)
+                launch(k.COLLIDE, t, t + 1)
+                launch(k.SETTLE, t, t + 1)
         shape = (n_g, n_t)
         traced = None
         if trace:
+            host = {name: _host(a) for name, a in tr.items()}
             traced = Trace(
-                pose=tr["pose"].reshape(*shape, *tr["pose"].shape[1:]),
-                energy=tr["energy"].reshape(*shape, *tr["energy"].shape[1:]),
-                inputs=tr["inputs"].reshape(*shape, *tr["inputs"].shape[1:]),
-                outputs=tr["outputs"].reshape(*shape, *tr["outputs"].shape[1:]),
-                charging=tr["charging"].reshape(*shape, *tr["charging"].shape[1:]),
+                **{
+                    field: host[field].reshape(*shape, *host[field].shape[1:])
+                    for field in ("pose", "energy", "inputs", "outputs", "charging")
+                }
             )
         return SimResult(
-            final_pose=buf.pose[:n_w].astype(np.float64).reshape(*shape, n_r, 3),
-            final_energy=buf.energy[:n_w].copy().reshape(*shape, n_r),
-            death_step=buf.death[:n_w].copy().reshape(*shape, n_r),
-            samples=buf.sample[:n_w, :n_s].astype(np.float64).reshape(*shape, n_s, n_r, 2),
-            stats=buf.stats[:n_w].copy().reshape(*shape, len(STAT_NAMES)),
+            final_pose=_host(buf.pose)[:n_w].astype(np.float64).reshape(*shape, n_r, 3),
+            final_energy=_host(buf.energy)[:n_w].copy().reshape(*shape, n_r),
+            death_step=_host(buf.death)[:n_w].copy().reshape(*shape, n_r),
+            samples=_host(buf.sample)[:n_w, :n_s].astype(np.float64).reshape(*shape, n_s, n_r, 2),
+            stats=_host(buf.stats)[:n_w].copy().reshape(*shape, len(STAT_NAMES)),
             trace=traced,
         )
 
-    def _trace_arrays(self, worlds: int, steps: int, robots: int) -> dict[str, npt.NDArray]:
-        """Fresh trace arrays; inputs and outputs start as NaN (dead robots never write)."""
+    def _trace_arrays(self, worlds: int, steps: int, robots: int, trace: bool) -> dict[str, Any]:
+        """Fresh trace arrays (1-element stand-ins when not tracing); inputs and outputs start
+        as NaN, since dead robots never write them."""
         task = self.task
-        return {
-            "pose": np.zeros((worlds, steps + 1, robots, 3), np.float32),
-            "energy": np.zeros((worlds, steps + 1, robots), np.float64),
-            "inputs": np.full((worlds, steps, robots, task.n_inputs), np.nan, np.float32),
-            "outputs": np.full((worlds, steps, robots, task.n_outputs), np.nan, np.float32),
-            "charging": np.zeros((worlds, steps, robots), np.int8),
-        }
+        if trace:
+            arrays: dict[str, npt.NDArray[Any]] = {
+                "pose": np.zeros((worlds, steps + 1, robots, 3), np.float32),
+                "energy": np.zeros((worlds, steps + 1, robots), np.float64),
+                "inputs": np.full((worlds, steps, robots, task.n_inputs), np.nan, np.float32),
+                "outputs": np.full((worlds, steps, robots, task.n_outputs), np.nan, np.float32),
+                "charging": np.zeros((worlds, steps, robots), np.int8),
+            }
+        else:
+            arrays = {
+                "pose": np.zeros((1, 1, 1, 3), np.float32),
+                "energy": np.zeros((1, 1, 1), np.float64),
+                "inputs": np.zeros((1, 1, 1, 1), np.float32),
+                "outputs": np.zeros((1, 1, 1, 1), np.float32),
+                "charging": np.zeros((1, 1, 1), np.int8),
+            }
+        if self.device:
+            return {name: _to_device(a) for name, a in arrays.items()}
+        return arrays

@@ -1,0 +1,46 @@
+"""The two kernel layouts give the same results (issue 6): the CPU's world-parallel layout and
+the GPU's robot-parallel one (three launches per step), with NumPy or device-resident arrays.
+Run here on the CPU backend; on a GPU the robot layout is the default."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from swarmtai.neat.phenotype import compile_genome
+from swarmtai.sim.params import SimParams
+from swarmtai.sim.taichi_sim import TaichiSimulator
+from swarmtai.tasks import get_task
+from swarmtai.tasks.placement import random_poses
+from tests.genomes import random_complex
+
+FIELDS = ("final_pose", "final_energy", "death_step", "samples", "stats")
+
+
+@pytest.mark.parametrize(
+    ("task_name", "robots"), [("sharing", 5), ("aggregation", 7), ("sharing", 30)]
+)
+@pytest.mark.parametrize(("layout", "device"), [("robot", False), ("robot", True), ("world", True)])
+def test_layouts_agree_bit_for_bit(taichi_cpu, task_name, robots, layout, device) -> None:
+    task = get_task(task_name, robots)
+    rng = np.random.default_rng(robots)
+    phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=d)) for d in (0.0, 4.0)]
+    poses = random_poses(2, robots, SimParams(), rng, avoid_station=task.sharing)
+    steps = 1100 if task.sharing else 300  # the sharing runs see deaths (drive 4) and charging
+    ref = TaichiSimulator(task).run(phenotypes, poses, steps=steps, trace=True)
+    other = TaichiSimulator(task, layout=layout, device_arrays=device).run(
+        phenotypes, poses, steps=steps, trace=True
+    )
+    for field in FIELDS:
+        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
+    for field in ("pose", "energy", "inputs", "outputs", "charging"):
+        assert np.array_equal(
+            getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
+        ), field
+    if task.sharing:
+        assert np.any(ref.death_step > 0)
+
+
+def test_auto_layout_per_backend(taichi_cpu) -> None:
+    sim = TaichiSimulator(get_task("sharing"))
+    assert (sim.layout, sim.device) == ("world", False)
