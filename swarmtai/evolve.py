@@ -130,6 +130,10 @@ def deferred_interrupt() -> Iterator[None]:
         raise KeyboardInterrupt
 
 
+TRIALS, POST_TRIALS, TRAJECTORY = 0, 1, 2
+"""Placement streams of a generation: its trials, its post-evaluation, the logged trajectory."""
+
+
 def seed_rng(seed: int, *stream: int) -> np.random.Generator:
     return np.random.default_rng([seed, *stream])
 
@@ -208,6 +212,12 @@ def evolve(
     for obs in observers:
         obs.start(info)
     writer = RunWriter(run_dir)
+
+    def placements(generation: int, stream: int, trials: int) -> npt.NDArray[np.float64]:
+        """Trial placements of a generation, from default_rng([seed, generation, stream])."""
+        rng = seed_rng(seed, generation, stream)
+        return random_poses(trials, task.n_robots, config.sim, rng, avoid_station=task.sharing)
+
     record: dict[str, Any] | None = info.history[-1].record if info.history else None
     wants_trajectories = any(o.wants_trajectories for o in observers)
     for g in range(start, config.run.generations):
@@ -218,26 +228,13 @@ def evolve(
         lap("neat")
         phenotypes = [compile_genome(genome) for genome in genomes]
         lap("compile")
-        poses = random_poses(
-            config.run.trials,
-            task.n_robots,
-            config.sim,
-            seed_rng(seed, g, 0),
-            avoid_station=task.sharing,
-        )
-        ev = evaluate_phenotypes(simulator, phenotypes, poses)
+        ev = evaluate_phenotypes(simulator, phenotypes, placements(g, TRIALS, config.run.trials))
         lap("simulation")
         behaviour = ev.behaviours[s.behaviour]
         scores = scorer.score(ev.fitness, behaviour, g, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
-        post_poses = random_poses(
-            config.run.post_trials,
-            task.n_robots,
-            config.sim,
-            seed_rng(seed, g, 1),
-            avoid_station=task.sharing,
-        )
+        post_poses = placements(g, POST_TRIALS, config.run.post_trials)
         post = float(evaluate_phenotypes(simulator, [phenotypes[best]], post_poses).fitness[0])
         best_so_far = post if best_so_far is None else max(best_so_far, post)
         lap("post_evaluation")
@@ -251,9 +248,7 @@ def evolve(
             and config.log.trajectories_every
             and (g % config.log.trajectories_every == 0 or g == config.run.generations - 1)
         ):
-            start_pose = random_poses(
-                1, task.n_robots, config.sim, seed_rng(seed, g, 2), avoid_station=task.sharing
-            )
+            start_pose = placements(g, TRAJECTORY, 1)
             traced = simulator.run([phenotypes[best]], start_pose, trace=True).trace
             assert traced is not None
             trajectory = traced.pose[0, 0]

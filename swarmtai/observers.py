@@ -15,20 +15,8 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.evolve import GenerationData, RunInfo, Summary
+from swarmtai.palette import ROBOT_COLOURS
 from swarmtai.runs import RECORDING
-
-ROBOT_COLOURS = np.array(
-    [
-        [228, 26, 28],
-        [55, 126, 184],
-        [77, 175, 74],
-        [152, 78, 163],
-        [255, 127, 0],
-        [166, 86, 40],
-        [247, 129, 191],
-    ],
-    np.uint8,
-)
 
 
 def projection(dimension: int) -> npt.NDArray[np.float64]:

@@ -21,24 +21,11 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.neat.genome import Genome
+from swarmtai.palette import DEAD, ROBOT_COLOURS
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import Trace
 from swarmtai.tasks.base import Task
 
-COLOURS = np.array(
-    [
-        [228, 26, 28],
-        [55, 126, 184],
-        [77, 175, 74],
-        [152, 78, 163],
-        [255, 127, 0],
-        [166, 86, 40],
-        [247, 129, 191],
-        [153, 153, 153],
-    ],
-    np.uint8,
-)
-DEAD = np.array([110, 110, 110], np.uint8)
 TRAIL_EVERY = 5
 """Trails are sampled every 5 steps (0.5 s)."""
 TRAIL_WINDOWS = ((0, 50, 255), (50, 150, 130), (150, 300, 50))
@@ -107,7 +94,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
     charging = np.zeros((steps + 1, robots), bool)
     charging[1:] = trace.charging[0, k] > 0
     colours = np.broadcast_to(
-        COLOURS[np.arange(robots) % len(COLOURS)], (steps + 1, robots, 3)
+        ROBOT_COLOURS[np.arange(robots) % len(ROBOT_COLOURS)], (steps + 1, robots, 3)
     ).copy()
     colours[~alive] = DEAD
     labels = [f"r{i}" for i in range(robots)] * (steps + 1)
@@ -148,7 +135,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
     for t in sampled:
         strips += _trails(pose, int(t))
         for r in range(robots):
-            base = COLOURS[r % len(COLOURS)] if alive[t, r] else DEAD
+            base = ROBOT_COLOURS[r % len(ROBOT_COLOURS)] if alive[t, r] else DEAD
             trail_colours += [[*base, alpha] for _, _, alpha in TRAIL_WINDOWS]
     per_step = robots * len(TRAIL_WINDOWS)
     rec.send_columns(
