@@ -34,28 +34,31 @@ from collections import namedtuple
 import taichi as ti
 from swarmtai.kernels.geometry import PI, TWO_PI, arc_move, ray_disc, ray_walls, squash
 
+from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
+from swarmtai.sim.layout import OBSTACLE as OBS
+from swarmtai.sim.params import KERNEL_PARAMS
+from swarmtai.sim.result import ALIVE_DISTANCE, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_STEPS, ENERGY_SUM
+
 f32, f64, i32 = ti.f32, ti.f64, ti.i32
 ND = ti.types.ndarray
 
-# Slots of the float64 parameter vector (see swarmtai.sim.taichi_sim.pack_params).
-(
-    P_HALF,
-    P_RADIUS,
-    P_WHEEL_BASE,
-    P_VMAX,
-    P_DT,
-    P_OBS_RANGE,
-    P_ROB_RANGE,
-    P_COUNT_RANGE,
-    P_STA_RANGE,
-    P_STA_RADIUS,
-    P_EMAX,
-    P_DRAIN_IDLE,
-    P_DRAIN_MOTOR,
-    P_CHARGE_RATE,
-    P_CHARGE_TOL,
-) = range(15)
-N_PARAMS = 15
+# Slots of the float64 parameter vector (its order is swarmtai.sim.params.KERNEL_PARAMS).
+P_HALF = KERNEL_PARAMS.index("arena_half")
+P_RADIUS = KERNEL_PARAMS.index("robot_radius")
+P_WHEEL_BASE = KERNEL_PARAMS.index("wheel_base")
+P_VMAX = KERNEL_PARAMS.index("max_speed")
+P_DT = KERNEL_PARAMS.index("dt")
+P_OBS_RANGE = KERNEL_PARAMS.index("obstacle_range")
+P_ROB_RANGE = KERNEL_PARAMS.index("robot_range")
+P_COUNT_RANGE = KERNEL_PARAMS.index("count_range")
+P_STA_RANGE = KERNEL_PARAMS.index("station_range")
+P_STA_RADIUS = KERNEL_PARAMS.index("station_radius")
+P_EMAX = KERNEL_PARAMS.index("energy_max")
+P_DRAIN_IDLE = KERNEL_PARAMS.index("drain_idle")
+P_DRAIN_MOTOR = KERNEL_PARAMS.index("drain_motor")
+P_CHARGE_RATE = KERNEL_PARAMS.index("charge_rate")
+P_CHARGE_TOL = KERNEL_PARAMS.index("charge_tolerance")
+N_PARAMS = len(KERNEL_PARAMS)
 
 # Slots of the per-robot scratch array.
 S_VL, S_VR, S_QX, S_QY, S_QTH, S_OLDX, S_OLDY, S_OK = range(8)
@@ -65,16 +68,11 @@ N_SCRATCH = 8
 W_OWNER, W_ANCHOR_X, W_ANCHOR_Y = range(3)
 N_WORLD = 3
 
-# Statistics slots (must match swarmtai.sim.result.STAT_NAMES).
-ENERGY_SUM, ALIVE_STEPS, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_DISTANCE = range(5)
 
 # Phases (layouts) of run_step.
 WORLD, START, THINK, COLLIDE, SETTLE = range(5)
 
-SECTORS = 8
 N_OUT = 3
-OBS, ROB, STA = 0, 8, 16
-COUNT, ENERGY, CHARGING = 16, 24, 25
 
 Arrays = namedtuple(
     "Arrays",
@@ -263,7 +261,7 @@ def _think(
         me = base + cur  # slot of node i in this step: me + 2 i
         for k in ti.static(range(SECTORS)):
             A.values[me + 2 * (OBS + k)] = 2.0 * obs[k] / C.obs_range - 1.0
-            A.values[me + 2 * (ROB + k)] = 2.0 * rob[k] / C.rob_range - 1.0
+            A.values[me + 2 * (ROBOT + k)] = 2.0 * rob[k] / C.rob_range - 1.0
         if ti.static(sharing):
             sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
             if px * px + py * py < C.sta_reach * C.sta_reach:
@@ -271,7 +269,7 @@ def _think(
                     sta, A.rays, C.sta_ray0, C.n_sta_rays, c, s, px, py, C.rad, 0.0, 0.0, C.sta_sq
                 )
             for k in ti.static(range(SECTORS)):
-                A.values[me + 2 * (STA + k)] = 2.0 * sta[k] / C.sta_range - 1.0
+                A.values[me + 2 * (STATION + k)] = 2.0 * sta[k] / C.sta_range - 1.0
             A.values[me + 2 * ENERGY] = ti.cast(2.0 * A.energy[w, r] / C.emax - 1.0, f32)
             charging = ti.cast(A.world[w, W_OWNER], i32) == r
             A.values[me + 2 * CHARGING] = 1.0 if charging else -1.0

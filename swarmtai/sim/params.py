@@ -104,3 +104,23 @@ class SimParams:
     def sectors(self) -> int:
         """Every proximity sensor is a ring of 8 sectors of 45 degrees (DESIGN.md §2)."""
         return 8
+
+
+KERNEL_PARAMS = (
+    "arena_half",
+    "robot_radius",
+    "wheel_base",
+    "max_speed",
+    "dt",
+    "obstacle_range",
+    "robot_range",
+    "count_range",
+    "station_range",
+    "station_radius",
+    "energy_max",
+    "drain_idle",
+    "drain_motor",
+    "charge_rate",
+    "charge_tolerance",
+)
+"""The run-time parameters the kernel reads, in the order of its float64 parameter vector."""

@@ -21,33 +21,14 @@ import numpy.typing as npt
 
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, layout
-from swarmtai.sim.params import SimParams
+from swarmtai.sim.params import KERNEL_PARAMS, SimParams
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
 from swarmtai.tasks.base import Task
 
 
 def pack_params(p: SimParams) -> npt.NDArray[np.float64]:
-    """The kernel's float64 parameter vector (slot order of ``kernels/step.py``)."""
-    return np.array(
-        [
-            p.arena_half,
-            p.robot_radius,
-            p.wheel_base,
-            p.max_speed,
-            p.dt,
-            p.obstacle_range,
-            p.robot_range,
-            p.count_range,
-            p.station_range,
-            p.station_radius,
-            p.energy_max,
-            p.drain_idle,
-            p.drain_motor,
-            p.charge_rate,
-            p.charge_tolerance,
-        ],
-        np.float64,
-    )
+    """The kernel's float64 parameter vector, in the order of :data:`KERNEL_PARAMS`."""
+    return np.array([getattr(p, name) for name in KERNEL_PARAMS], np.float64)
 
 
 def ray_table(p: SimParams) -> npt.NDArray[np.float32]:
