@@ -36,7 +36,7 @@ def init(arch: str = "cpu") -> None:
                 arch=getattr(ti, arch),
                 enable_fallback=False,
                 offline_cache=True,
-                log_level=ti.WARN,
+                log_level=ti.ERROR,  # its warnings (e.g. "libcuda.so not found") are noise here
                 fast_math=True,
             )
     except Exception as exc:  # Taichi raises plain RuntimeErrors for missing devices
