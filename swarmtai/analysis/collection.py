@@ -74,4 +74,26 @@ def load_runs(folder: str | Path, *, task: str | None = None) -> RunSet:
         groups.setdefault(method_label(run.config), []).append(run)
     if not groups:
         raise SwarmtaiError(f"no finished runs found under {root}")
+    _check_comparable([r for members in groups.values() for r in members])
     return RunSet(dict(sorted(groups.items())))
+
+
+def _check_comparable(runs: list[Run]) -> None:
+    """Runs of one task are compared only if their trials are alike: same steps, sampling and
+    swarm size (otherwise their behaviour vectors differ in meaning or length)."""
+    first: dict[str, tuple[Any, ...]] = {}
+    where: dict[str, Path] = {}
+    for run in runs:
+        task = run.config["run"]["task"]
+        key = (
+            run.config["sim"]["steps"],
+            run.config["sim"]["sample_every"],
+            run.config["run"].get("robots", 0),
+        )
+        if task not in first:
+            first[task], where[task] = key, run.path
+        elif key != first[task]:
+            raise SwarmtaiError(
+                f"runs that cannot be compared: {where[task]} and {run.path} differ in "
+                "trial length, sampling or swarm size; analyse them separately"
+            )

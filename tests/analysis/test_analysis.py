@@ -58,6 +58,18 @@ def test_load_runs_groups_by_method(runs_dir) -> None:
         load_runs(runs_dir / "missing")
 
 
+def test_runs_with_different_trials_are_not_mixed(runs_dir) -> None:
+    import tomli_w
+
+    from swarmtai.config import build_config
+
+    other = make_run(runs_dir / "short", best_so_far=[0.1], fitness=[[0.1]], complexity=[[71]])
+    config = build_config("sharing-fit", ["sim.steps=100"])
+    (other / "config.toml").write_text(tomli_w.dumps(config.to_dict()))
+    with pytest.raises(SwarmtaiError, match="cannot be compared"):
+        load_runs(runs_dir)
+
+
 def test_method_labels() -> None:
     assert method_label({"search": {"mode": "pmcns", "behaviour": "extra"}}) == "PMCNS-extra"
     assert method_label({"search": {"mode": "fitness", "behaviour": "cmcl"}}) == "Fit"
