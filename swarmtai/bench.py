@@ -35,6 +35,13 @@ def _never_stop(genome: Genome) -> Genome:
     return dataclasses.replace(genome, nodes=nodes)
 
 
+def cases(genomes: list[Genome], params: SimParams) -> dict[str, tuple[list[Genome], SimParams]]:
+    """The two benchmarked populations: ``random`` as given, and ``moving``, the same genomes
+    that never stop, with no energy drain, so every robot lives and drives the whole trial."""
+    moving = dataclasses.replace(params, drain_idle=0.0, drain_motor=0.0)
+    return {"random": (genomes, params), "moving": ([_never_stop(g) for g in genomes], moving)}
+
+
 def bench_sim(
     *,
     arch: str = "cpu",
@@ -65,15 +72,8 @@ def bench_sim(
             fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(genomes)
         ]
         poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
-        cases = {
-            "random": (population, params),
-            "moving": (
-                [_never_stop(g) for g in population],
-                dataclasses.replace(params, drain_idle=0.0, drain_motor=0.0),
-            ),
-        }
         row: dict[str, Any] = {"robots": task.n_robots}
-        for case, (members, case_params) in cases.items():
+        for case, (members, case_params) in cases(population, params).items():
             phenotypes = [compile_genome(g) for g in members]
             batch = flatten(phenotypes)
             sim = TaichiSimulator(task, case_params, arch=arch)
@@ -165,12 +165,8 @@ def bench_scaling(
         params = SimParams()
         genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(100)]
         poses = random_poses(2, n, params, rng, avoid_station=True)
-        moving = dataclasses.replace(params, drain_idle=0.0, drain_motor=0.0)
         row = {"robots": n}
-        for case, members, case_params in (
-            ("random", genomes, params),
-            ("moving", [_never_stop(g) for g in genomes], moving),
-        ):
+        for case, (members, case_params) in cases(genomes, params).items():
             batch = flatten([compile_genome(g) for g in members])
             row[f"{case}_robot_steps_per_s"] = _rate(
                 TaichiSimulator(task, case_params, arch=arch), batch, poses, steps

@@ -74,16 +74,12 @@ def evaluate(
     from swarmtai.neat.genome_json import load_genome
     from swarmtai.sim.params import SimParams
     from swarmtai.sim.taichi_sim import TaichiSimulator
-    from swarmtai.tasks import get_task
+    from swarmtai.tasks import check_genome, get_task
     from swarmtai.tasks.placement import load_poses, random_poses
 
     task = get_task(task_name, robots)
     genome = load_genome(genome_path)
-    if genome.n_inputs != task.n_inputs or genome.n_outputs != task.n_outputs:
-        raise SwarmtaiError(
-            f"{genome_path}: the {task.name} task needs {task.n_inputs} inputs and "
-            f"{task.n_outputs} outputs, the genome has {genome.n_inputs} and {genome.n_outputs}"
-        )
+    check_genome(task, genome, genome_path)
     params = SimParams() if steps is None else dataclasses.replace(SimParams(), steps=steps)
     if poses_path is not None:
         start = load_poses(poses_path, task.n_robots, params)
@@ -274,7 +270,7 @@ def replay(
     from swarmtai.replay import replay as run_replay
     from swarmtai.runs import load_run
     from swarmtai.sim.params import SimParams
-    from swarmtai.tasks import get_task
+    from swarmtai.tasks import check_genome, get_task
     from swarmtai.tasks.placement import random_poses
 
     if generation is not None and use_best:
@@ -299,11 +295,7 @@ def replay(
         task, params = get_task(task_name), SimParams()
         genome = load_genome(target)
         title = target.stem
-    if genome.n_inputs != task.n_inputs:
-        raise SwarmtaiError(
-            f"{target}: the {task.name} task needs {task.n_inputs} inputs, "
-            f"the genome has {genome.n_inputs}"
-        )
+    check_genome(task, genome, target)
     if steps is not None:
         params = dataclasses.replace(params, steps=steps)
     poses = random_poses(

@@ -28,6 +28,7 @@ from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.config import NeatConfig
 from swarmtai.search.scoring import MODES
 from swarmtai.sim.params import SimParams
+from swarmtai.tasks import TASKS
 from swarmtai.typed import section_from_dict, section_to_dict
 
 if sys.version_info >= (3, 11):
@@ -35,7 +36,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-TASK_BEHAVIOURS = {"aggregation": ("cm", "cl", "cmcl"), "sharing": ("simple", "extra")}
+TASK_BEHAVIOURS = {name: task().behaviour_names for name, task in TASKS.items()}
 
 
 @dataclass(frozen=True)

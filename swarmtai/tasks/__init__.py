@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 from swarmtai.errors import SwarmtaiError
+from swarmtai.neat.genome import Genome
 from swarmtai.tasks.aggregation import Aggregation
 from swarmtai.tasks.base import Task, harmonic_mean
 from swarmtai.tasks.sharing import Sharing
@@ -34,4 +35,13 @@ def get_task(name: str, robots: int | None = None) -> Task:
     return TASKS[name](n_robots=robots)
 
 
-__all__ = ["TASKS", "Aggregation", "Sharing", "Task", "get_task", "harmonic_mean"]
+def check_genome(task: Task, genome: Genome, where: object) -> None:
+    """A user error unless ``genome``'s input and output counts are the task's."""
+    if genome.n_inputs != task.n_inputs or genome.n_outputs != task.n_outputs:
+        raise SwarmtaiError(
+            f"{where}: the {task.name} task needs {task.n_inputs} inputs and {task.n_outputs} "
+            f"outputs, the genome has {genome.n_inputs} and {genome.n_outputs}"
+        )
+
+
+__all__ = ["TASKS", "Aggregation", "Sharing", "Task", "check_genome", "get_task", "harmonic_mean"]
