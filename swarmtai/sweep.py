@@ -9,7 +9,6 @@ runs locally by default, or on a cluster when an address is given. Ray is an opt
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -172,7 +171,3 @@ def format_rows(rows: Sequence[dict[str, Any]]) -> str:
             f"{best:>11}  {r['seconds']:>6.1f}s"
         )
     return "\n".join(lines)
-
-
-def cpu_count() -> int:
-    return os.cpu_count() or 1

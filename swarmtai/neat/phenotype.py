@@ -169,7 +169,6 @@ class PhenotypeBatch:
     conn_src: npt.NDArray[np.int32]
     conn_weight: npt.NDArray[np.float32]
     conn_recurrent: npt.NDArray[np.int32]
-    phenotypes: tuple[Phenotype, ...]
 
 
 def flatten(phenotypes: Sequence[Phenotype]) -> PhenotypeBatch:
@@ -200,7 +199,6 @@ def flatten(phenotypes: Sequence[Phenotype]) -> PhenotypeBatch:
         conn_src=_concat([p.conn_src for p in phenotypes], np.int32),
         conn_weight=_concat([p.conn_weight for p in phenotypes], np.float32),
         conn_recurrent=_concat([p.conn_recurrent for p in phenotypes], np.int32),
-        phenotypes=tuple(phenotypes),
     )
 
 
