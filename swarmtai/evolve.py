@@ -207,7 +207,10 @@ def evolve(
             )
             scorer.archive.truncate(int(checkpoint["archive_size"]))
     info = RunInfo(
-        config, run_dir, start, _history(run_dir, read_records(run_dir), task.behaviour_names)
+        config,
+        run_dir,
+        start,
+        _history(run_dir, read_records(run_dir), task.behaviour_names) if observers else [],
     )
     for obs in observers:
         obs.start(info)

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from swarmtai.runs import Run
 
@@ -26,14 +27,16 @@ class ComplexityRow:
     """NaN when no run reached the level."""
 
 
-def simplest_at(run: Run, level: float) -> tuple[int, int] | None:
-    """(complexity, generation) of the run's least complex individual with fitness >= level."""
+def simplest(
+    generations: Sequence[tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]], level: float
+) -> tuple[int, int] | None:
+    """(complexity, generation) of the least complex individual with fitness >= level, given
+    each generation's (fitness, complexity) arrays; the first generation wins ties."""
     best: tuple[int, int] | None = None
-    for g in range(run.generations):
-        pop = run.population(g)
-        ok = pop["fitness"] >= level
+    for g, (fitness, complexity) in enumerate(generations):
+        ok = fitness >= level
         if ok.any():
-            c = int(pop["complexity"][ok].min())
+            c = int(complexity[ok].min())
             if best is None or c < best[0]:
                 best = (c, g)
     return best
@@ -41,9 +44,13 @@ def simplest_at(run: Run, level: float) -> tuple[int, int] | None:
 
 def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[ComplexityRow]:
     """One row per fitness level, averaged over the runs that reached it."""
+    loaded = []
+    for run in runs:  # each population file is read once, whatever the number of levels
+        pops = [run.population(g) for g in range(run.generations)]
+        loaded.append([(p["fitness"], p["complexity"]) for p in pops])
     rows = []
     for level in levels:
-        found = [x for x in (simplest_at(r, level) for r in runs) if x is not None]
+        found = [x for x in (simplest(gens, level) for gens in loaded) if x is not None]
         rows.append(
             ComplexityRow(
                 level=float(level),

@@ -41,9 +41,8 @@ class BehaviourMap:
 
 def pooled_behaviours(runs: Sequence[Run], behaviour: str) -> npt.NDArray[np.float64]:
     """(N, D) every individual of every generation of ``runs``."""
-    return np.concatenate(
-        [r.behaviours(behaviour).reshape(-1, r.behaviours(behaviour).shape[-1]) for r in runs]
-    )
+    per_run = [r.behaviours(behaviour) for r in runs]
+    return np.concatenate([b.reshape(-1, b.shape[-1]) for b in per_run])
 
 
 def train_map(
