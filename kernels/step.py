@@ -58,7 +58,6 @@ P_DRAIN_IDLE = KERNEL_PARAMS.index("drain_idle")
 P_DRAIN_MOTOR = KERNEL_PARAMS.index("drain_motor")
 P_CHARGE_RATE = KERNEL_PARAMS.index("charge_rate")
 P_CHARGE_TOL = KERNEL_PARAMS.index("charge_tolerance")
-N_PARAMS = len(KERNEL_PARAMS)
 
 # Slots of the per-robot scratch array.
 S_VL, S_VR, S_QX, S_QY, S_QTH, S_OLDX, S_OLDY, S_OK = range(8)
@@ -165,6 +164,16 @@ def _build_grid(A: ti.template(), C: ti.template(), w: i32):
 
 
 @ti.func
+def _neighbour_cells(A: ti.template(), C: ti.template(), w: i32, r: i32):
+    """(x0, x1, y0, y1): the inclusive cell ranges of robot ``r``'s cell and its neighbours."""
+    cell = A.grid_cell[w, r]
+    gx = cell // C.grid_n
+    gy = cell % C.grid_n
+    last = C.grid_n - 1
+    return ti.max(gx - 1, 0), ti.min(gx + 1, last), ti.max(gy - 1, 0), ti.min(gy + 1, last)
+
+
+@ti.func
 def _start(A: ti.template(), C: ti.template(), w: i32, trace: ti.template()):
     """The start state of world ``w`` (its trial's poses, full energy, zero network state)."""
     trial = w % C.n_trials
@@ -223,11 +232,9 @@ def _think(
                 i = k // C.n_obs_rays
                 obs[i] = ti.min(obs[i], d)
         near = 0
-        cell = A.grid_cell[w, r]
-        gx = cell // C.grid_n
-        gy = cell % C.grid_n
-        for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, C.grid_n - 1) + 1):
-            for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, C.grid_n - 1) + 1):
+        x0, x1, y0, y1 = _neighbour_cells(A, C, w, r)
+        for cx in range(x0, x1 + 1):
+            for cy in range(y0, y1 + 1):
                 nb = cx * C.grid_n + cy
                 for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
                     j = A.grid_items[w, q]
@@ -311,11 +318,9 @@ def _collide(A: ti.template(), C: ti.template(), w: i32, r: i32):
     ok = 1
     if ti.abs(qx) > C.limit or ti.abs(qy) > C.limit:
         ok = 0
-    cell = A.grid_cell[w, r]
-    gx = cell // C.grid_n
-    gy = cell % C.grid_n
-    for cx in range(ti.max(gx - 1, 0), ti.min(gx + 1, C.grid_n - 1) + 1):
-        for cy in range(ti.max(gy - 1, 0), ti.min(gy + 1, C.grid_n - 1) + 1):
+    x0, x1, y0, y1 = _neighbour_cells(A, C, w, r)
+    for cx in range(x0, x1 + 1):
+        for cy in range(y0, y1 + 1):
             nb = cx * C.grid_n + cy
             for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
                 j = A.grid_items[w, q]
@@ -596,7 +601,6 @@ def run_step(
 
 __all__ = [
     "COLLIDE",
-    "N_PARAMS",
     "N_SCRATCH",
     "N_WORLD",
     "SETTLE",

@@ -84,13 +84,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
             rr.Points2D([[0.0, 0.0]], radii=params.station_radius, colors=[[250, 200, 0]]),
             static=True,
         )
-    alive = np.ones((steps + 1, robots), bool)
-    alive[1:] = ~np.isnan(trace.outputs[0, k, :, :, 0])
-    # a robot that died during step t is dead from pose t on; one alive at the end stays alive
-    for r in range(robots):
-        dead_from = np.nonzero(energy[:, r] <= 0)[0]
-        if dead_from.size:
-            alive[dead_from[0] :, r] = False
+    alive = energy > 0  # (steps + 1, R): a robot that died in step t is dead from pose t on
     charging = np.zeros((steps + 1, robots), bool)
     charging[1:] = trace.charging[0, k] > 0
     colours = np.broadcast_to(

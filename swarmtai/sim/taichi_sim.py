@@ -61,13 +61,15 @@ class _Buffers:
     ) -> None:
         self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
         self.cells, self.device = cells, device
+        from swarmtai.kernels.step import N_SCRATCH, N_WORLD
+
         make = _device_zeros if device else np.zeros
         self.pose = make((worlds, robots, 3), np.float32)
         self.energy = make((worlds, robots), np.float64)
         self.death = make((worlds, robots), np.int32)
         self.values = make((worlds * robots * 2 * nodes,), np.float32)
-        self.scratch = make((worlds, robots, 8), np.float32)
-        self.world = make((worlds, 3), np.float64)
+        self.scratch = make((worlds, robots, N_SCRATCH), np.float32)
+        self.world = make((worlds, N_WORLD), np.float64)
         self.grid_start = make((worlds, cells + 1), np.int32)
         self.grid_fill = make((worlds, cells), np.int32)
         self.grid_items = make((worlds, robots), np.int32)
@@ -141,6 +143,7 @@ class TaichiSimulator:
         self._rays = ray_table(self.params)
         self._buffers: _Buffers | None = None
         self._grid = grid
+        self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
         self, worlds: int, robots: int, nodes: int, samples: int, cells: int
@@ -198,7 +201,7 @@ class TaichiSimulator:
         ]
         if self.device:
             inputs = [_to_device(x) for x in inputs]
-        tr = self._trace_arrays(n_w, steps, n_r, trace)
+        tr = self._trace_arrays(n_w, steps, n_r, trace) if trace else self._untraced
         scalars = [
             n_w,
             n_t,
@@ -264,8 +267,8 @@ class TaichiSimulator:
         )
 
     def _trace_arrays(self, worlds: int, steps: int, robots: int, trace: bool) -> dict[str, Any]:
-        """Fresh trace arrays (1-element stand-ins when not tracing); inputs and outputs start
-        as NaN, since dead robots never write them."""
+        """Fresh trace arrays (1-element stand-ins when not tracing, made once in __init__);
+        inputs and outputs start as NaN, since dead robots never write them."""
         task = self.task
         if trace:
             arrays: dict[str, npt.NDArray[Any]] = {
