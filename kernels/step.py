@@ -58,6 +58,7 @@ P_DRAIN_IDLE = KERNEL_PARAMS.index("drain_idle")
 P_DRAIN_MOTOR = KERNEL_PARAMS.index("drain_motor")
 P_CHARGE_RATE = KERNEL_PARAMS.index("charge_rate")
 P_CHARGE_TOL = KERNEL_PARAMS.index("charge_tolerance")
+P_CHARGE_DIST = KERNEL_PARAMS.index("charge_distance")
 
 # Slots of the per-robot scratch array.
 S_VL, S_VR, S_QX, S_QY, S_QTH, S_OLDX, S_OLDY, S_OK = range(8)
@@ -75,8 +76,8 @@ N_OUT = 3
 
 Arrays = namedtuple(
     "Arrays",
-    "params rays init_pose eval_start order bias act conn_start conn_code conn_w pose energy death"
-    " values scratch world grid_start grid_fill grid_items grid_cell samples stats"
+    "params rays init_pose eval_start order bias steep act conn_start conn_code conn_w pose energy"
+    " death values scratch world grid_start grid_fill grid_items grid_cell samples stats"
     " tr_pose tr_energy tr_in tr_out tr_charge",
 )
 Consts = namedtuple(
@@ -84,7 +85,8 @@ Consts = namedtuple(
     "n_worlds n_trials n_robots n_inputs sample_every n_obs_rays n_rob_rays n_sta_rays node_stride"
     " grid_n half rad wheel_base vmax dt obs_range rob_range count_range sta_range emax"
     " drain_idle drain_motor charge_gain dt64 vmax64 tol_sq rad_sq two_r_sq sta_sq limit"
-    " obs_reach_sq rob_reach_sq sta_reach count_sq rob_ray0 sta_ray0 cell_size",
+    " obs_reach_sq rob_reach_sq sta_reach count_sq rob_ray0 sta_ray0 cell_size charge_sq"
+    " sensor_period",
 )
 
 
@@ -175,11 +177,10 @@ def _neighbour_cells(A: ti.template(), C: ti.template(), w: i32, r: i32):
 
 @ti.func
 def _start(A: ti.template(), C: ti.template(), w: i32, trace: ti.template()):
-    """The start state of world ``w`` (its trial's poses, full energy, zero network state)."""
-    trial = w % C.n_trials
+    """The start state of world ``w`` (its own start poses, full energy, zero network state)."""
     for r in range(C.n_robots):
         for k in ti.static(range(3)):
-            A.pose[w, r, k] = A.init_pose[trial, r, k]
+            A.pose[w, r, k] = A.init_pose[w, r, k]
         A.energy[w, r] = C.emax
         A.death[w, r] = -1
         for i in range(C.node_stride):
@@ -197,6 +198,87 @@ def _start(A: ti.template(), C: ti.template(), w: i32, trace: ti.template()):
 
 
 @ti.func
+def _sense(
+    A: ti.template(),
+    C: ti.template(),
+    w: i32,
+    r: i32,
+    px: f32,
+    py: f32,
+    c: f32,
+    s: f32,
+    me: i32,
+    sharing: ti.template(),
+):
+    """Sense: write robot ``r``'s readings into its input slots ``me + 2 i`` (paper §3.1,
+    §4.1): ray-cast obstacle and robot rings, then the count sensor (aggregation) or the
+    station ring, energy and charging flag (sharing); a ring reads ``2 d / range - 1``."""
+    obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
+    rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
+    # walls, only when one is within the obstacle sensor's reach
+    reach = C.rad + C.obs_range
+    if C.half - ti.abs(px) < reach or C.half - ti.abs(py) < reach:
+        for k in range(SECTORS * C.n_obs_rays):
+            ux = c * A.rays[k, 0] - s * A.rays[k, 1]
+            uy = s * A.rays[k, 0] + c * A.rays[k, 1]
+            d = ray_walls(px + C.rad * ux, py + C.rad * uy, ux, uy, C.half)
+            i = k // C.n_obs_rays
+            obs[i] = ti.min(obs[i], d)
+    near = 0
+    x0, x1, y0, y1 = _neighbour_cells(A, C, w, r)
+    for cx in range(x0, x1 + 1):
+        for cy in range(y0, y1 + 1):
+            nb = cx * C.grid_n + cy
+            for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
+                j = A.grid_items[w, q]
+                if j != r:
+                    qx = A.pose[w, j, 0]
+                    qy = A.pose[w, j, 1]
+                    d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
+                    if d_sq < C.count_sq:
+                        near += 1
+                    if d_sq < C.obs_reach_sq:
+                        _ring(obs, A.rays, 0, C.n_obs_rays, c, s, px, py, C.rad, qx, qy, C.rad_sq)
+                    if d_sq < C.rob_reach_sq:
+                        _ring(
+                            rob,
+                            A.rays,
+                            C.rob_ray0,
+                            C.n_rob_rays,
+                            c,
+                            s,
+                            px,
+                            py,
+                            C.rad,
+                            qx,
+                            qy,
+                            C.rad_sq,
+                        )
+    for k in ti.static(range(SECTORS)):
+        A.values[me + 2 * (OBS + k)] = 2.0 * obs[k] / C.obs_range - 1.0
+        A.values[me + 2 * (ROBOT + k)] = 2.0 * rob[k] / C.rob_range - 1.0
+    if ti.static(sharing):
+        sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
+        if px * px + py * py < C.sta_reach * C.sta_reach:
+            _ring(sta, A.rays, C.sta_ray0, C.n_sta_rays, c, s, px, py, C.rad, 0.0, 0.0, C.sta_sq)
+        for k in ti.static(range(SECTORS)):
+            A.values[me + 2 * (STATION + k)] = 2.0 * sta[k] / C.sta_range - 1.0
+        A.values[me + 2 * ENERGY] = ti.cast(2.0 * A.energy[w, r] / C.emax - 1.0, f32)
+        charging = ti.cast(A.world[w, W_OWNER], i32) == r
+        A.values[me + 2 * CHARGING] = 1.0 if charging else -1.0
+    else:
+        A.values[me + 2 * COUNT] = 2.0 * ti.cast(near, f32) / ti.cast(C.n_robots - 1, f32) - 1.0
+
+
+@ti.func
+def _hold_inputs(A: ti.template(), C: ti.template(), base: i32, cur: i32):
+    """Between two sensor updates every input keeps its last reading (the original code's
+    5 Hz sensors, held between updates): copy the previous step's input slots."""
+    for i in range(C.n_inputs):
+        A.values[base + 2 * i + cur] = A.values[base + 2 * i + (1 - cur)]
+
+
+@ti.func
 def _think(
     A: ti.template(),
     C: ti.template(),
@@ -207,7 +289,8 @@ def _think(
     trace: ti.template(),
 ):
     """Steps 1-3 for robot ``r`` of world ``w`` at step ``t``: sense (from the poses at the
-    start of the step), run the network, set the wheels and propose the move."""
+    start of the step, on every ``sensor_period``-th step; otherwise hold the last readings),
+    run the network, set the wheels and propose the move."""
     g = w // C.n_trials
     cur = t % 2
     px = A.pose[w, r, 0]
@@ -218,77 +301,19 @@ def _think(
     vl = ti.cast(0.0, f32)
     vr = ti.cast(0.0, f32)
     if A.death[w, r] < 0:
-        c = ti.cos(th)
-        s = ti.sin(th)
-        obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
-        rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
-        # walls, only when one is within the obstacle sensor's reach
-        reach = C.rad + C.obs_range
-        if C.half - ti.abs(px) < reach or C.half - ti.abs(py) < reach:
-            for k in range(SECTORS * C.n_obs_rays):
-                ux = c * A.rays[k, 0] - s * A.rays[k, 1]
-                uy = s * A.rays[k, 0] + c * A.rays[k, 1]
-                d = ray_walls(px + C.rad * ux, py + C.rad * uy, ux, uy, C.half)
-                i = k // C.n_obs_rays
-                obs[i] = ti.min(obs[i], d)
-        near = 0
-        x0, x1, y0, y1 = _neighbour_cells(A, C, w, r)
-        for cx in range(x0, x1 + 1):
-            for cy in range(y0, y1 + 1):
-                nb = cx * C.grid_n + cy
-                for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
-                    j = A.grid_items[w, q]
-                    if j != r:
-                        qx = A.pose[w, j, 0]
-                        qy = A.pose[w, j, 1]
-                        d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
-                        if d_sq < C.count_sq:
-                            near += 1
-                        if d_sq < C.obs_reach_sq:
-                            _ring(
-                                obs, A.rays, 0, C.n_obs_rays, c, s, px, py, C.rad, qx, qy, C.rad_sq
-                            )
-                        if d_sq < C.rob_reach_sq:
-                            _ring(
-                                rob,
-                                A.rays,
-                                C.rob_ray0,
-                                C.n_rob_rays,
-                                c,
-                                s,
-                                px,
-                                py,
-                                C.rad,
-                                qx,
-                                qy,
-                                C.rad_sq,
-                            )
-        # distances -> readings 2 d / range - 1 (DESIGN.md §2)
         base = (w * C.n_robots + r) * C.node_stride
         me = base + cur  # slot of node i in this step: me + 2 i
-        for k in ti.static(range(SECTORS)):
-            A.values[me + 2 * (OBS + k)] = 2.0 * obs[k] / C.obs_range - 1.0
-            A.values[me + 2 * (ROBOT + k)] = 2.0 * rob[k] / C.rob_range - 1.0
-        if ti.static(sharing):
-            sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
-            if px * px + py * py < C.sta_reach * C.sta_reach:
-                _ring(
-                    sta, A.rays, C.sta_ray0, C.n_sta_rays, c, s, px, py, C.rad, 0.0, 0.0, C.sta_sq
-                )
-            for k in ti.static(range(SECTORS)):
-                A.values[me + 2 * (STATION + k)] = 2.0 * sta[k] / C.sta_range - 1.0
-            A.values[me + 2 * ENERGY] = ti.cast(2.0 * A.energy[w, r] / C.emax - 1.0, f32)
-            charging = ti.cast(A.world[w, W_OWNER], i32) == r
-            A.values[me + 2 * CHARGING] = 1.0 if charging else -1.0
+        if t % C.sensor_period == 0:
+            _sense(A, C, w, r, px, py, ti.cos(th), ti.sin(th), me, sharing)
         else:
-            A.values[me + 2 * COUNT] = 2.0 * ti.cast(near, f32) / ti.cast(C.n_robots - 1, f32) - 1.0
+            _hold_inputs(A, C, base, cur)
         # network (§5): topological order; a link's code is 2 * src + recurrent, so it reads
         # slot base + code ^ cur: this step's value, or the previous one's
         for e in range(A.eval_start[g], A.eval_start[g + 1]):
             total = A.bias[e]
             for q in range(A.conn_start[e], A.conn_start[e + 1]):
                 total = total + A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
-            A.values[me + 2 * A.order[e]] = squash(A.act[e], total)
+            A.values[me + 2 * A.order[e]] = squash(A.act[e], A.steep[e] * total)
         # actuators (§3.1)
         o0 = A.values[me + 2 * C.n_inputs]
         o1 = A.values[me + 2 * (C.n_inputs + 1)]
@@ -354,7 +379,7 @@ def _settle(
         if owner >= 0:
             ox = A.pose[w, owner, 0]
             oy = A.pose[w, owner, 1]
-            on_station = ox * ox + oy * oy <= C.sta_sq
+            on_station = ox * ox + oy * oy <= C.charge_sq
             moved = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
             if not (A.death[w, owner] < 0 and on_station and moved <= C.tol_sq):
                 released = owner
@@ -366,7 +391,7 @@ def _settle(
                     y = A.pose[w, r, 1]
                     mx = x - A.scratch[w, r, S_OLDX]
                     my = y - A.scratch[w, r, S_OLDY]
-                    if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.sta_sq:
+                    if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.charge_sq:
                         owner = r
                         anchor_x = x
                         anchor_y = y
@@ -437,12 +462,14 @@ def run_step(
     n_sta_rays: i32,
     node_stride: i32,
     grid_n: i32,
+    sensor_period: i32,
     params: ND(dtype=f64, ndim=1),
     rays: ND(dtype=f32, ndim=2),
     init_pose: ND(dtype=f32, ndim=3),
     eval_start: ND(dtype=i32, ndim=1),
     order: ND(dtype=i32, ndim=1),
     bias: ND(dtype=f32, ndim=1),
+    steep: ND(dtype=f32, ndim=1),
     act: ND(dtype=i32, ndim=1),
     conn_start: ND(dtype=i32, ndim=1),
     conn_code: ND(dtype=i32, ndim=1),
@@ -476,6 +503,7 @@ def run_step(
             eval_start,
             order,
             bias,
+            steep,
             act,
             conn_start,
             conn_code,
@@ -520,6 +548,7 @@ def run_step(
     rad_sq = rad * rad
     two_r_sq = 4.0 * rad * rad
     sta_sq = sta_radius * sta_radius
+    charge_sq = ti.cast(params[P_CHARGE_DIST] * params[P_CHARGE_DIST], f32)
     limit = half - rad
     obs_reach_sq = (2.0 * rad + obs_range) * (2.0 * rad + obs_range)
     rob_reach_sq = (2.0 * rad + rob_range) * (2.0 * rad + rob_range)
@@ -567,6 +596,8 @@ def run_step(
             rob_ray0,
             sta_ray0,
             cell_size,
+            charge_sq,
+            sensor_period,
         )
     )
     if ti.static(phase == WORLD):

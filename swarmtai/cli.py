@@ -476,6 +476,52 @@ def bench_xor_command(
     )
 
 
+@bench.command("random-population")
+@click.option(
+    "--task",
+    "tasks",
+    type=click.Choice(["aggregation", "sharing"]),
+    multiple=True,
+    help="Task(s) to measure (default: both).",
+)
+@click.option(
+    "--seeds",
+    type=click.IntRange(min=1),
+    default=3,
+    show_default=True,
+    help="Seeds 0..N-1, each a run's generation 0.",
+)
+@click.option("--genomes", type=click.IntRange(min=2), default=200, show_default=True)
+@click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
+@click.option(
+    "--set",
+    "overrides",
+    multiple=True,
+    metavar="SECTION.KEY=VALUE",
+    help="Override a preset value, e.g. sim.charge_distance=0.02 (repeatable).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object per task.")
+@ARCH
+def bench_random_population_command(
+    tasks: tuple[str, ...],
+    seeds: int,
+    genomes: int,
+    trials: int,
+    overrides: tuple[str, ...],
+    as_json: bool,
+    arch: str,
+) -> None:
+    """What random initial populations score: best fitness (paper §3.3: about 0.55 in
+    aggregation) and the share of genomes with a survivor (§4.2: about 1% in sharing)."""
+    from swarmtai.calibration import format_random_population, random_population
+
+    for name in tasks or ("aggregation", "sharing"):
+        result = random_population(
+            name, seeds=range(seeds), genomes=genomes, trials=trials, overrides=overrides, arch=arch
+        )
+        click.echo(json.dumps(result) if as_json else format_random_population(result))
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI, turning user errors into one line and exit code 2."""
     try:

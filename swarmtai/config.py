@@ -37,6 +37,7 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 TASK_BEHAVIOURS = {name: task().behaviour_names for name, task in TASKS.items()}
+PLACEMENTS = ("individual", "shared")
 
 
 @dataclass(frozen=True)
@@ -50,6 +51,10 @@ class RunSection:
     trials: int = 10
     post_trials: int = 100
     """The generation's highest-fitness individual is re-evaluated in this many fresh trials."""
+    placements: str = "individual"
+    """``individual``: every genome gets its own random trial placements, as every evaluation
+    draws fresh ones in the original code (``SimpleSimulationBuilder``); ``shared``: all genomes
+    of a generation share the same ``trials`` placements."""
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -60,6 +65,10 @@ class RunSection:
         for name in ("generations", "trials", "post_trials"):
             if getattr(self, name) < 1:
                 raise SwarmtaiError(f"run.{name} must be >= 1, got {getattr(self, name)}")
+        if self.placements not in PLACEMENTS:
+            raise SwarmtaiError(
+                f"run.placements must be one of {', '.join(PLACEMENTS)}, got {self.placements!r}"
+            )
         if self.seed < 0:
             raise SwarmtaiError(f"run.seed must be >= 0, got {self.seed}")
         if self.robots != 0 and not 2 <= self.robots <= 1000:

@@ -4,7 +4,10 @@ One generation g (paper §3.2, §4.2, §6; DESIGN.md §5):
 
 1. ask NEAT for the population and compile it;
 2. evaluate every genome in ``run.trials`` trials in one batched simulator call, with trial
-   placements drawn from ``default_rng([seed, g, 0])`` (the same for every genome);
+   placements drawn from ``default_rng([seed, g, 0])``: each genome its own ``run.trials``
+   placements, drawn in population order, as the original code gives every evaluation fresh
+   ones (``run.placements = "individual"``), or the same ``run.trials`` for every genome
+   (``"shared"``);
 3. score (fitness, random, novelty, PMCNS or scalarization) and tell NEAT;
 4. post-evaluate the generation's highest-fitness individual in ``run.post_trials`` fresh trials
    (placements from ``default_rng([seed, g, 1])``); its harmonic mean is ``post_fitness`` and the
@@ -50,6 +53,7 @@ from swarmtai.runs import (
 from swarmtai.search.novelty import Archive
 from swarmtai.search.scoring import NOVELTY_MODES, Scorer
 from swarmtai.tasks import get_task
+from swarmtai.tasks.base import Task
 from swarmtai.tasks.placement import random_poses
 
 
@@ -138,6 +142,28 @@ def seed_rng(seed: int, *stream: int) -> np.random.Generator:
     return np.random.default_rng([seed, *stream])
 
 
+def stream_poses(
+    config: Config, task: Task, generation: int, stream: int, trials: int
+) -> npt.NDArray[np.float64]:
+    """``trials`` placements (trials, R, 3) of one stream of a generation, drawn in order from
+    ``default_rng([seed, generation, stream])``."""
+    rng = seed_rng(config.run.seed, generation, stream)
+    return random_poses(trials, task.n_robots, config.sim, rng, avoid_station=task.sharing)
+
+
+def trial_poses(
+    config: Config, task: Task, generation: int, n_genomes: int
+) -> npt.NDArray[np.float64]:
+    """The generation's trial placements: (P, T, R, 3), each individual its own T fresh
+    placements in population order (``run.placements = "individual"``, as every evaluation of
+    the original code draws its own), or (T, R, 3) shared by all (``"shared"``)."""
+    trials = config.run.trials
+    if config.run.placements == "shared":
+        return stream_poses(config, task, generation, TRIALS, trials)
+    own = stream_poses(config, task, generation, TRIALS, n_genomes * trials)
+    return own.reshape(n_genomes, trials, *own.shape[1:])
+
+
 def write_config(run_dir: Path, config: Config) -> None:
     import tomli_w
 
@@ -216,11 +242,6 @@ def evolve(
         obs.start(info)
     writer = RunWriter(run_dir)
 
-    def placements(generation: int, stream: int, trials: int) -> npt.NDArray[np.float64]:
-        """Trial placements of a generation, from default_rng([seed, generation, stream])."""
-        rng = seed_rng(seed, generation, stream)
-        return random_poses(trials, task.n_robots, config.sim, rng, avoid_station=task.sharing)
-
     record: dict[str, Any] | None = info.history[-1].record if info.history else None
     wants_trajectories = any(o.wants_trajectories for o in observers)
     for g in range(start, config.run.generations):
@@ -231,13 +252,13 @@ def evolve(
         lap("neat")
         phenotypes = [compile_genome(genome) for genome in genomes]
         lap("compile")
-        ev = evaluate_phenotypes(simulator, phenotypes, placements(g, TRIALS, config.run.trials))
+        ev = evaluate_phenotypes(simulator, phenotypes, trial_poses(config, task, g, len(genomes)))
         lap("simulation")
         behaviour = ev.behaviours[s.behaviour]
         scores = scorer.score(ev.fitness, behaviour, g, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
-        post_poses = placements(g, POST_TRIALS, config.run.post_trials)
+        post_poses = stream_poses(config, task, g, POST_TRIALS, config.run.post_trials)
         post = float(evaluate_phenotypes(simulator, [phenotypes[best]], post_poses).fitness[0])
         best_so_far = post if best_so_far is None else max(best_so_far, post)
         lap("post_evaluation")
@@ -251,7 +272,7 @@ def evolve(
             and config.log.trajectories_every
             and (g % config.log.trajectories_every == 0 or g == config.run.generations - 1)
         ):
-            start_pose = placements(g, TRAJECTORY, 1)
+            start_pose = stream_poses(config, task, g, TRAJECTORY, 1)
             traced = simulator.run([phenotypes[best]], start_pose, trace=True).trace
             assert traced is not None
             trajectory = traced.pose[0, 0]

@@ -64,9 +64,9 @@ def test_stopped_robot_on_the_station_never_dies(make_sim) -> None:
 
 @pytest.mark.parametrize("order", [(0, 1), (1, 0)])
 def test_station_serves_one_robot_lowest_index_first(make_sim, order) -> None:
-    """With a 0.1 m station two stopped robots (0.1 m apart) are both on it from the start:
-    the lower index takes it, keeps it for good, and the other one starves."""
-    sim = make_sim("sharing", dataclasses.replace(SimParams(), station_radius=0.1))
+    """With a 0.1 m charging distance two stopped robots (0.1 m apart) are both within it from
+    the start: the lower index takes it, keeps it for good, and the other one starves."""
+    sim = make_sim("sharing", dataclasses.replace(SimParams(), charge_distance=0.1))
     spots = [(0.05, 0.0, 0.0), (-0.05, 0.0, 0.0)]
     first = [spots[order[0]], spots[order[1]]]
     result = sim.run([compile_genome(always_stop(26))], poses_with(first), trace=True)

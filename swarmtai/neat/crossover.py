@@ -15,8 +15,8 @@ def crossover(fitter: Genome, other: Genome, rng: np.random.Generator, cfg: Neat
 
     Matching genes (same innovation) are inherited from either parent at random; disjoint and
     excess genes from the fitter parent. A gene disabled in either parent is disabled in the
-    child with probability 0.75. Nodes are the fitter parent's; a node both parents have takes
-    its bias from either at random.
+    child with probability 0.75. Nodes are the fitter parent's; a node both parents have is
+    taken whole (bias and steepness) from either at random, as NEAT4J takes matching genes.
     """
     theirs = {c.innovation: c for c in other.connections}
     connections = []
@@ -35,6 +35,6 @@ def crossover(fitter: Genome, other: Genome, rng: np.random.Generator, cfg: Neat
     for node in fitter.nodes:
         match_node = their_nodes.get(node.id)
         if node.kind != "input" and match_node is not None and rng.random() < 0.5:
-            node = dataclasses.replace(node, bias=match_node.bias)
+            node = match_node
         nodes.append(node)
     return make_genome(fitter.n_inputs, fitter.n_outputs, nodes, connections)

@@ -2,7 +2,11 @@
 
 A genome is a list of node genes (inputs, outputs, hidden) and connection genes carrying NEAT's
 historical markings (Stanley & Miikkulainen 2002, §2.2). Input nodes have ids ``0..n-1`` in input
-order and outputs ``n..n+k-1`` in output order (DESIGN.md §7).
+order and outputs ``n..n+k-1`` in output order (docs/formats.md).
+
+A non-input node computes ``act(k * (sum_j w_j x_j + b))`` with its bias ``b`` and steepness ``k``.
+Outputs are sigmoids whose steepness evolves, as the per-node sigmoid factor of NEAT4J, the NEAT
+the paper's authors used (paper §3.2; docs/original-code.md); hidden nodes are tanh with k = 1.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from typing import Literal
 import numpy as np
 
 from swarmtai.errors import GenomeError
+from swarmtai.neat.config import NeatConfig
 
 NodeKind = Literal["input", "output", "hidden"]
 Activation = Literal["sigmoid", "tanh"]
@@ -25,12 +30,14 @@ ACTIVATIONS: tuple[Activation, ...] = ("sigmoid", "tanh")
 
 @dataclass(frozen=True)
 class NodeGene:
-    """A neuron: inputs carry no bias or activation; hidden use tanh, outputs sigmoid (§5)."""
+    """A neuron: inputs carry no bias, activation or steepness; hidden nodes use tanh, outputs
+    a sigmoid of ``steepness * net`` (NEAT4J's output neurons, with its evolvable factor)."""
 
     id: int
     kind: NodeKind
     bias: float = 0.0
     activation: Activation = "sigmoid"
+    steepness: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -94,6 +101,8 @@ def validate(genome: Genome) -> None:
                 raise GenomeError(f"node {node.id} has unknown activation '{node.activation}'")
             if not math.isfinite(node.bias):
                 raise GenomeError(f"node {node.id} has a non-finite bias {node.bias}")
+            if not math.isfinite(node.steepness):
+                raise GenomeError(f"node {node.id} has a non-finite steepness {node.steepness}")
     n_inputs_found = sum(1 for n in genome.nodes if n.kind == "input")
     n_outputs_found = sum(1 for n in genome.nodes if n.kind == "output")
     if n_inputs_found != n_in:
@@ -135,27 +144,46 @@ def make_genome(
     return genome
 
 
-def io_nodes(n_inputs: int, n_outputs: int, biases: Iterable[float]) -> list[NodeGene]:
-    """Input nodes ``0..n-1`` and sigmoid output nodes ``n..n+k-1`` with the given biases."""
+def io_nodes(
+    n_inputs: int,
+    n_outputs: int,
+    biases: Iterable[float],
+    steepness: Iterable[float] | None = None,
+) -> list[NodeGene]:
+    """Input nodes ``0..n-1`` and sigmoid output nodes ``n..n+k-1`` with the given biases and
+    steepness (1 for every output when not given)."""
+    factors = [1.0] * n_outputs if steepness is None else [float(k) for k in steepness]
     nodes = [NodeGene(i, "input") for i in range(n_inputs)]
     nodes += [
-        NodeGene(n_inputs + k, "output", float(b), "sigmoid")
-        for k, b in zip(range(n_outputs), biases, strict=True)
+        NodeGene(n_inputs + o, "output", float(b), "sigmoid", k)
+        for o, b, k in zip(range(n_outputs), biases, factors, strict=True)
     ]
     return nodes
 
 
-def fully_connected(n_inputs: int, n_outputs: int, rng: np.random.Generator) -> Genome:
-    """The initial NEAT genome: every input to every output, no hidden node (DESIGN.md §2, §5).
+def fully_connected(
+    n_inputs: int, n_outputs: int, rng: np.random.Generator, cfg: NeatConfig | None = None
+) -> Genome:
+    """The initial NEAT genome: every input to every output, no hidden node (paper §3.2).
 
-    Weights and biases are drawn from U(-1, 1); connection ``i -> n_inputs + o`` has innovation
+    With the defaults of :class:`~swarmtai.neat.config.NeatConfig` the distributions are
+    NEAT4J's (``NEATPopulation.individualFromTemplate``): output biases from U(-1, 0) (NEAT4J
+    draws U(0, 1) and subtracts it), link weights from U(-1, 1) and output steepness from
+    U(-1, 1), drawn in that order. Connection ``i -> n_inputs + o`` has innovation
     ``i * n_outputs + o``, so every initial genome shares the same markings.
     """
-    biases = rng.uniform(-1.0, 1.0, n_outputs)
-    weights = rng.uniform(-1.0, 1.0, (n_inputs, n_outputs))
+    cfg = NeatConfig() if cfg is None else cfg
+    biases = rng.uniform(cfg.output_bias_low, cfg.output_bias_high, n_outputs)
+    r = cfg.initial_range
+    weights = rng.uniform(-r, r, (n_inputs, n_outputs))
+    steepness = None
+    if cfg.evolve_steepness:
+        k = cfg.initial_steepness_range
+        steepness = rng.uniform(-k, k, n_outputs)
     connections = [
         ConnectionGene(i * n_outputs + o, i, n_inputs + o, float(weights[i, o]))
         for i in range(n_inputs)
         for o in range(n_outputs)
     ]
-    return make_genome(n_inputs, n_outputs, io_nodes(n_inputs, n_outputs, biases), connections)
+    nodes = io_nodes(n_inputs, n_outputs, biases, steepness)
+    return make_genome(n_inputs, n_outputs, nodes, connections)

@@ -1,6 +1,10 @@
-"""Genome files: the ``swarmtai-genome/1`` JSON format of DESIGN.md §7.
+"""Genome files: the ``swarmtai-genome/2`` JSON format (docs/formats.md).
 
-``{"format": "swarmtai-genome/1", "inputs": n, "outputs": 3, "nodes": [...], "connections": [...]}``
+``{"format": "swarmtai-genome/2", "inputs": n, "outputs": 3, "nodes": [...], "connections": [...]}``
+
+Version 2 adds a ``"steepness"`` number to every non-input node (the factor k of
+``act(k * net)``; evolvable on outputs). Version 1 files, written before steepness existed,
+still load, with steepness 1.0 on every node, which is exactly how they were simulated.
 """
 
 from __future__ import annotations
@@ -14,7 +18,8 @@ from swarmtai.errors import GenomeError
 from swarmtai.fileio import write_text_atomic
 from swarmtai.neat.genome import ConnectionGene, Genome, NodeGene, make_genome
 
-FORMAT = "swarmtai-genome/1"
+FORMAT = "swarmtai-genome/2"
+FORMAT_V1 = "swarmtai-genome/1"
 
 
 def genome_to_dict(genome: Genome) -> dict[str, Any]:
@@ -24,7 +29,15 @@ def genome_to_dict(genome: Genome) -> dict[str, Any]:
         if n.kind == "input":
             nodes.append({"id": n.id, "kind": "input"})
         else:
-            nodes.append({"id": n.id, "kind": n.kind, "bias": n.bias, "activation": n.activation})
+            nodes.append(
+                {
+                    "id": n.id,
+                    "kind": n.kind,
+                    "bias": n.bias,
+                    "activation": n.activation,
+                    "steepness": n.steepness,
+                }
+            )
     connections = [
         {
             "innovation": c.innovation,
@@ -65,14 +78,20 @@ def _check_keys(obj: Any, allowed: set[str], where: str) -> None:
 def genome_from_dict(obj: Any) -> Genome:
     """Parse and validate a genome dictionary; raise :class:`GenomeError` on any problem."""
     _check_keys(obj, {"format", "inputs", "outputs", "nodes", "connections"}, "genome")
-    if obj.get("format") != FORMAT:
-        raise GenomeError(f"genome: format must be '{FORMAT}', got {obj.get('format')!r}")
+    version = obj.get("format")
+    if version not in (FORMAT, FORMAT_V1):
+        raise GenomeError(
+            f"genome: format must be '{FORMAT}' (or '{FORMAT_V1}'), got {obj.get('format')!r}"
+        )
+    node_keys = {"id", "kind", "bias", "activation"}
+    if version == FORMAT:
+        node_keys.add("steepness")
     n_inputs = _field(obj, "inputs", int, "genome")
     n_outputs = _field(obj, "outputs", int, "genome")
     nodes: list[NodeGene] = []
     for i, raw in enumerate(_field(obj, "nodes", list, "genome")):
         where = f"nodes[{i}]"
-        _check_keys(raw, {"id", "kind", "bias", "activation"}, where)
+        _check_keys(raw, node_keys, where)
         kind = _field(raw, "kind", str, where)
         node_id = _field(raw, "id", int, where)
         if kind == "input":
@@ -80,7 +99,10 @@ def genome_from_dict(obj: Any) -> Genome:
         elif kind in ("output", "hidden"):
             bias = float(_field(raw, "bias", (int, float), where))
             activation = _field(raw, "activation", str, where)
-            nodes.append(NodeGene(node_id, kind, bias, activation))
+            steepness = 1.0
+            if version == FORMAT:
+                steepness = float(_field(raw, "steepness", (int, float), where))
+            nodes.append(NodeGene(node_id, kind, bias, activation, steepness))
         else:
             raise GenomeError(f"{where}: unknown kind '{kind}'")
     connections: list[ConnectionGene] = []

@@ -34,6 +34,8 @@ class Phenotype:
     """(E,) local index of each evaluated (non-input) node, in evaluation order."""
     bias: npt.NDArray[np.float64]
     """(E,) bias of each evaluated node."""
+    steepness: npt.NDArray[np.float64]
+    """(E,) steepness k of each evaluated node: it outputs act(k * (bias + sum w x))."""
     activation: npt.NDArray[np.int32]
     """(E,) activation code of each evaluated node (0 sigmoid, 1 tanh)."""
     conn_start: npt.NDArray[np.int32]
@@ -108,6 +110,7 @@ def compile_genome(genome: Genome) -> Phenotype:
         n_nodes=len(genome.nodes),
         order=np.array([local[n] for n in evaluated], np.int32),
         bias=np.array([genome.node(n).bias for n in evaluated], np.float64),
+        steepness=np.array([genome.node(n).steepness for n in evaluated], np.float64),
         activation=np.array(
             [ACTIVATIONS.index(genome.node(n).activation) for n in evaluated], np.int32
         ),
@@ -140,12 +143,13 @@ def activate(
         for c in range(phenotype.conn_start[e], phenotype.conn_start[e + 1]):
             source = prev if phenotype.conn_recurrent[c] else values
             total = total + phenotype.conn_weight[c] * source[..., phenotype.conn_src[c]]
-        values[..., node] = _squash(phenotype.activation[e], total)
+        values[..., node] = _squash(phenotype.activation[e], phenotype.steepness[e] * total)
     return values
 
 
 def _squash(code: int, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Logistic sigmoid for outputs, tanh for hidden nodes (DESIGN.md §5)."""
+    """Logistic sigmoid for outputs, tanh for hidden nodes (NEAT4J ``NEATNeuron``; the
+    steepness has already multiplied ``x``)."""
     if code == TANH:
         return np.tanh(x)
     with np.errstate(over="ignore"):
@@ -164,6 +168,7 @@ class PhenotypeBatch:
     eval_start: npt.NDArray[np.int32]
     order: npt.NDArray[np.int32]
     bias: npt.NDArray[np.float32]
+    steepness: npt.NDArray[np.float32]
     activation: npt.NDArray[np.int32]
     conn_start: npt.NDArray[np.int32]
     conn_src: npt.NDArray[np.int32]
@@ -194,6 +199,7 @@ def flatten(phenotypes: Sequence[Phenotype]) -> PhenotypeBatch:
         eval_start=eval_start,
         order=np.concatenate([p.order for p in phenotypes]).astype(np.int32),
         bias=np.concatenate([p.bias for p in phenotypes]).astype(np.float32),
+        steepness=np.concatenate([p.steepness for p in phenotypes]).astype(np.float32),
         activation=np.concatenate([p.activation for p in phenotypes]).astype(np.int32),
         conn_start=conn_start,
         conn_src=_concat([p.conn_src for p in phenotypes], np.int32),

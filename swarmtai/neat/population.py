@@ -21,7 +21,13 @@ from swarmtai.neat.config import NeatConfig
 from swarmtai.neat.genome import Genome, fully_connected
 from swarmtai.neat.genome_json import genome_from_dict, genome_to_dict
 from swarmtai.neat.innovation import InnovationTracker
-from swarmtai.neat.reproduction import allocate_offspring, breed_species, shared_scores
+from swarmtai.neat.reproduction import (
+    age_factor,
+    allocate_offspring,
+    breed_species,
+    shared_scores,
+    shifted_scores,
+)
 from swarmtai.neat.species import Species, adjust_threshold, speciate
 
 FORMAT = "swarmtai-neat/1"
@@ -44,7 +50,7 @@ class GenerationReport:
 
 
 class Population:
-    """A NEAT population (DESIGN.md §5)."""
+    """A NEAT population (paper §3.2, with NEAT4J's generation loop)."""
 
     def __init__(
         self,
@@ -60,7 +66,9 @@ class Population:
         self.n_inputs, self.n_outputs = n_inputs, n_outputs
         self.generation = 0
         if initial is None:
-            initial = [fully_connected(n_inputs, n_outputs, rng) for _ in range(config.population)]
+            initial = [
+                fully_connected(n_inputs, n_outputs, rng, config) for _ in range(config.population)
+            ]
         self.genomes: list[Genome] = list(initial)
         top_node = max(n.id for g in self.genomes for n in g.nodes)
         top_innovation = max(
@@ -91,17 +99,23 @@ class Population:
             self.genomes, self.species, self.threshold, self.next_species_id, gen, cfg
         )
         best_index = int(np.argmax(values))
+        adjusted = shifted_scores(values, cfg).copy()
+        for s in species:
+            adjusted[s.members] *= age_factor(gen - s.created, cfg)
         for s in species:
             top = float(values[s.members].max())
+            average = float(adjusted[s.members].mean())
             if top > s.best_score:
                 s.best_score, s.last_improved = top, gen
+            if cfg.stagnation_rule == "neat4j" and average > s.best_average:
+                s.best_average, s.last_improved = average, gen
         sizes = tuple(len(s.members) for s in species)
         survivors = [
             s for s in species if gen - s.last_improved < cfg.stagnation or best_index in s.members
         ]
         self.threshold = adjust_threshold(self.threshold, len(species), cfg)
         counts = allocate_offspring(
-            shared_scores(values, survivors), [len(s.members) for s in survivors], cfg.population
+            shared_scores(adjusted, survivors), [len(s.members) for s in survivors], cfg.population
         )
         champion = next(i for i, s in enumerate(survivors) if best_index in s.members)
         if counts[champion] == 0:  # the best individual's species always breeds

@@ -1,4 +1,5 @@
-"""Offspring allocation and selection within species (NEAT §3.3; DESIGN.md §5)."""
+"""Offspring allocation and selection within species (NEAT §3.3; NEAT4J's rules as the paper's
+authors ran them, docs/original-code.md)."""
 
 from __future__ import annotations
 
@@ -33,11 +34,29 @@ def allocate_offspring(shared: Sequence[float], sizes: Sequence[int], total: int
     return [int(c) for c in counts]
 
 
-def shared_scores(scores: npt.NDArray[np.float64], species: Sequence[Species]) -> list[float]:
-    """Mean shared score per species: scores shifted so the worst is 0, divided by the species'
-    size (fitness sharing, NEAT Eq. 2) and summed over members - i.e. the mean shifted score."""
-    low = float(scores.min())
-    return [float(np.sum(scores[s.members] - low)) / len(s.members) for s in species]
+def shifted_scores(scores: npt.NDArray[np.float64], cfg: NeatConfig) -> npt.NDArray[np.float64]:
+    """The scores offspring are allocated on: raw, as NEAT4J allocates them, unless some score is
+    negative (or ``score_shift = "always"``), when they are shifted so the worst is 0. Every
+    scoring mode of the paper (fitness, novelty, PMCNS, scalarization, random) is >= 0."""
+    if cfg.score_shift == "always" or float(scores.min()) < 0.0:
+        return scores - float(scores.min())
+    return scores
+
+
+def age_factor(age: int, cfg: NeatConfig) -> float:
+    """NEAT4J's ``adjustFitness``: x0.7 for a species older than 80 generations, x1.2 for one
+    younger than 10, x1 otherwise."""
+    if age > cfg.old_age:
+        return cfg.old_penalty
+    if age < cfg.youth_age:
+        return cfg.youth_boost
+    return 1.0
+
+
+def shared_scores(adjusted: npt.NDArray[np.float64], species: Sequence[Species]) -> list[float]:
+    """Mean adjusted score per species: the members' adjusted scores divided by the species'
+    size (fitness sharing, NEAT Eq. 2) and summed over members."""
+    return [float(np.sum(adjusted[s.members])) / len(s.members) for s in species]
 
 
 def tournament(
@@ -64,7 +83,8 @@ def breed_species(
 ) -> list[Genome]:
     """``count`` offspring of one species: its elites unchanged, then children of parents drawn
     by tournaments from the top ``survival_threshold`` of the species; each child is a crossover
-    with probability ``crossover_fraction`` and a mutated copy otherwise."""
+    with probability ``crossover_fraction`` (then mutated, with ``mutate_crossover_children``)
+    and a mutated copy otherwise."""
     ranked = sorted(members, key=lambda i: (-scores[i], i))
     elites = ranked[: min(cfg.elitism, count)]
     children = [genomes[i] for i in elites]
@@ -75,7 +95,10 @@ def breed_species(
             second = tournament(pool, scores, rng, cfg.tournament_size)
             if scores[second] > scores[first]:
                 first, second = second, first
-            children.append(crossover(genomes[first], genomes[second], rng, cfg))
+            child = crossover(genomes[first], genomes[second], rng, cfg)
+            if cfg.mutate_crossover_children:
+                child = mutate(child, rng, cfg, tracker)
+            children.append(child)
         else:
             children.append(mutate(genomes[first], rng, cfg, tracker))
     return children

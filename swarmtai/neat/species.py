@@ -1,4 +1,4 @@
-"""Speciation by compatibility distance (Stanley & Miikkulainen 2002, §3.3; DESIGN.md §5)."""
+"""Speciation by compatibility distance (Stanley & Miikkulainen 2002, §3.3; NEAT4J's values)."""
 
 from __future__ import annotations
 
@@ -39,13 +39,16 @@ def compatibility(a: Genome, b: Genome, cfg: NeatConfig) -> float:
 @dataclass
 class Species:
     """A species: its representative (from the previous generation) and this generation's
-    members (indices into the population)."""
+    members (indices into the population). ``best_score`` is the best raw score any member ever
+    had, ``best_average`` the best adjusted average of a generation, and ``last_improved`` the
+    last generation that raised one of them (NEAT4J's stagnation rule, ``Specie.ageFitness``)."""
 
     id: int
     representative: Genome
     created: int
     best_score: float = float("-inf")
     last_improved: int = 0
+    best_average: float = float("-inf")
     members: list[int] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
@@ -55,18 +58,21 @@ class Species:
             "created": self.created,
             "best_score": None if self.best_score == float("-inf") else self.best_score,
             "last_improved": self.last_improved,
+            "best_average": None if self.best_average == float("-inf") else self.best_average,
             "members": list(self.members),
         }
 
     @classmethod
     def from_dict(cls, obj: dict[str, Any]) -> Species:
         best = obj["best_score"]
+        average = obj.get("best_average")
         return cls(
             id=int(obj["id"]),
             representative=genome_from_dict(obj["representative"]),
             created=int(obj["created"]),
             best_score=float("-inf") if best is None else float(best),
             last_improved=int(obj["last_improved"]),
+            best_average=float("-inf") if average is None else float(average),
             members=[int(m) for m in obj["members"]],
         )
 
@@ -99,7 +105,8 @@ def speciate(
 
 
 def adjust_threshold(threshold: float, n_species: int, cfg: NeatConfig) -> float:
-    """Move the threshold by one step towards the target number of species (DESIGN.md §5)."""
+    """Move the threshold by one step towards the target number of species (NEAT4J: +-0.1
+    towards SPECIE.COUNT = 10, never below 0.1)."""
     if n_species < cfg.target_species:
         threshold -= cfg.threshold_step
     elif n_species > cfg.target_species:

@@ -32,3 +32,17 @@ def ray_angles(n_rays: int) -> npt.NDArray[np.float64]:
     sectors = np.arange(SECTORS)[:, None] * SECTOR_WIDTH
     offsets = (np.arange(n_rays)[None, :] + 0.5) * SECTOR_WIDTH / n_rays - SECTOR_WIDTH / 2
     return (sectors + offsets).reshape(-1)
+
+
+def world_poses(poses: npt.NDArray[np.float64], n_genomes: int) -> npt.NDArray[np.float64]:
+    """(G * T, R, 3) start poses of every world (world ``w`` is genome ``w // T``, trial
+    ``w % T``) from trials shared by all genomes, (T, R, 3), or each genome's own, (G, T, R, 3)."""
+    poses = np.asarray(poses)
+    if poses.ndim == 3:
+        return np.broadcast_to(poses, (n_genomes, *poses.shape)).reshape(-1, *poses.shape[1:])
+    if poses.ndim == 4 and poses.shape[0] == n_genomes and poses.shape[-1] == 3:
+        return poses.reshape(-1, *poses.shape[2:])
+    raise ValueError(
+        f"poses must be (trials, robots, 3) or ({n_genomes}, trials, robots, 3), "
+        f"got shape {poses.shape}"
+    )

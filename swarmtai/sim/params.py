@@ -36,7 +36,17 @@ class SimParams:
     station_range: float = 1.0
     station_rays: int = 4
     station_radius: float = 0.04
-    """Charging station: a disc of a robot's size at the origin (§4.1)."""
+    """Charging station: a disc of a robot's size at the origin, as the station sensors see it
+    (§4.1; the original's station is an agent with the robots' 0.04 m bounding sphere)."""
+    charge_distance: float = 0.04
+    """A robot can charge only while its centre is within this distance of the station's
+    centre. The original code takes it as an argument whose value is not published; the default
+    is calibrated against the paper's empirical survival rate of random genomes (docs/model.md,
+    "The charging distance")."""
+    sensor_period: int = 2
+    """Sensors update every this many steps and hold their readings in between; the network,
+    actuators and energy run every step. The original's sensors run at 5 Hz, every other 0.1 s
+    step (``AggregationEpuck``/``RechargeableEpuck``: ``super(5)``); 1 senses every step."""
     energy_max: float = 1000.0
     drain_idle: float = 5.0
     """Energy units per second with the motors off (§4.1)."""
@@ -73,6 +83,7 @@ class SimParams:
             "station_range",
             "station_rays",
             "station_radius",
+            "sensor_period",
             "energy_max",
             "cluster_distance",
         ]
@@ -81,6 +92,7 @@ class SimParams:
             "drain_motor",
             "charge_rate",
             "charge_tolerance",
+            "charge_distance",
             "wall_margin",
             "min_separation",
         ]
@@ -122,5 +134,6 @@ KERNEL_PARAMS = (
     "drain_motor",
     "charge_rate",
     "charge_tolerance",
+    "charge_distance",
 )
 """The run-time parameters the kernel reads, in the order of its float64 parameter vector."""

@@ -6,7 +6,8 @@ benchmark uses it as the baseline.
 
 One step of one world:
 
-1. every living robot senses (from the poses at the start of the step) and runs its network;
+1. every living robot senses (from the poses at the start of the step) on every
+   ``sensor_period``-th step, and holds its last readings in between; it runs its network;
 2. actuators: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``, both 0 when ``o2 > 0.5``;
 3. every robot proposes its differential-drive move (exact arc);
 4. a proposal is accepted only if it overlaps no wall and neither the previous nor the proposed
@@ -120,6 +121,7 @@ class _World:
         self.alive = np.ones(self.n, bool)
         self.death = np.full(self.n, -1, np.int32)
         self.memory = [np.zeros(phenotype.n_nodes) for _ in range(self.n)]
+        self.readings = np.zeros((self.n, phenotype.n_inputs))
         self.owner = -1
         self.anchor = (0.0, 0.0)
         self.angles = {
@@ -174,8 +176,11 @@ class _World:
         inputs = np.full((n, self.net.n_inputs), np.nan)
         outputs = np.full((n, self.net.n_outputs), np.nan)
         wheels = np.zeros((n, 2))
+        sensing = t % p.sensor_period == 0
         for r in np.nonzero(self.alive)[0]:
-            inputs[r] = self.sense(r)
+            if sensing:
+                self.readings[r] = self.sense(r)
+            inputs[r] = self.readings[r]
             self.memory[r] = activate(self.net, inputs[r], self.memory[r])
             outputs[r] = self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
             if outputs[r, 2] <= 0.5:  # o2 > 0.5 stops both wheels (§3.1)
@@ -209,7 +214,7 @@ class _World:
     def _energy(self, t: int, wheels: npt.NDArray, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
         """Station ownership, charging, drain and death (§4.1, DESIGN.md §4)."""
         p = self.p
-        tol_sq, station_sq = p.charge_tolerance**2, p.station_radius**2
+        tol_sq, station_sq = p.charge_tolerance**2, p.charge_distance**2
         released = -1
         if self.owner >= 0:
             o = self.owner
@@ -242,10 +247,15 @@ def simulate(
     steps: int | None = None,
     trace: bool = False,
 ) -> SimResult:
-    """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes."""
+    """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes, or
+    (G, T, R, 3), each genome's own trials."""
     p = params
     steps = p.steps if steps is None else steps
-    n_g, (n_t, n_r, _) = len(phenotypes), poses.shape
+    n_g = len(phenotypes)
+    starts = layout.world_poses(poses, n_g)
+    n_t = starts.shape[0] // n_g
+    n_r = starts.shape[1]
+    starts = starts.reshape(n_g, n_t, n_r, 3)
     n_s = steps // p.sample_every
     final_pose = np.zeros((n_g, n_t, n_r, 3))
     final_energy = np.zeros((n_g, n_t, n_r))
@@ -261,7 +271,7 @@ def simulate(
         t_charge = np.zeros((n_g, n_t, steps, n_r), np.int8)
     for g, net in enumerate(phenotypes):
         for trial in range(n_t):
-            w = _World(task, p, net, poses[trial])
+            w = _World(task, p, net, starts[g, trial])
             if trace:
                 t_pose[g, trial, 0] = np.stack([w.x, w.y, w.theta], -1)
                 t_energy[g, trial, 0] = w.energy

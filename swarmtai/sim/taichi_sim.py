@@ -172,7 +172,8 @@ class TaichiSimulator:
         steps: int | None = None,
         trace: bool = False,
     ) -> SimResult:
-        """Simulate every genome in every trial; ``poses`` (T, R, 3) is shared by all genomes."""
+        """Simulate every genome in every trial. ``poses`` is (T, R, 3), the same T trials for
+        every genome, or (G, T, R, 3), each genome's own trials (see :func:`world_poses`)."""
         batch = phenotypes if isinstance(phenotypes, PhenotypeBatch) else flatten(phenotypes)
         p, task = self.params, self.task
         if batch.n_inputs != task.n_inputs or batch.n_outputs != task.n_outputs:
@@ -180,8 +181,10 @@ class TaichiSimulator:
                 f"{task.name} networks need {task.n_inputs} inputs and {task.n_outputs} outputs"
             )
         steps = p.steps if steps is None else steps
-        n_t, n_r, _ = poses.shape
-        n_g, n_w = batch.n_genomes, batch.n_genomes * n_t
+        n_g = batch.n_genomes
+        starts = layout.world_poses(poses, n_g)
+        n_w, n_r, _ = starts.shape
+        n_t = n_w // n_g
         n_s = steps // p.sample_every
         grid_n = self._grid if self._grid is not None else grid_size(p, n_r)
         if grid_n < 1:
@@ -190,10 +193,11 @@ class TaichiSimulator:
         inputs = [
             self._params,
             self._rays,
-            np.ascontiguousarray(poses, np.float32),
+            np.ascontiguousarray(starts, np.float32),
             batch.eval_start,
             batch.order,
             batch.bias,
+            batch.steepness,
             batch.activation,
             batch.conn_start,
             (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
@@ -213,6 +217,7 @@ class TaichiSimulator:
             p.station_rays,
             2 * buf.nodes,
             grid_n,
+            p.sensor_period,
         ]
         arrays = [
             *inputs,

@@ -1,4 +1,4 @@
-"""NEAT operators with exact expectations (Stanley & Miikkulainen 2002; DESIGN.md §5)."""
+"""NEAT operators with exact expectations (Stanley & Miikkulainen 2002; NEAT4J's rules)."""
 
 from __future__ import annotations
 
@@ -12,11 +12,24 @@ from swarmtai.neat.config import NeatConfig
 from swarmtai.neat.crossover import crossover
 from swarmtai.neat.genome import ConnectionGene, NodeGene, io_nodes, make_genome
 from swarmtai.neat.innovation import InnovationTracker
-from swarmtai.neat.mutation import add_connection, add_node, perturb_biases, perturb_weights
-from swarmtai.neat.reproduction import allocate_offspring, shared_scores
+from swarmtai.neat.mutation import (
+    add_connection,
+    add_node,
+    perturb_biases,
+    perturb_steepness,
+    perturb_weights,
+)
+from swarmtai.neat.reproduction import (
+    age_factor,
+    allocate_offspring,
+    breed_species,
+    shared_scores,
+    shifted_scores,
+)
 from swarmtai.neat.species import Species, adjust_threshold, compatibility
 
 CFG = NeatConfig()
+ZERO_HIDDEN_BIAS = NeatConfig(hidden_bias_range=0.0)
 
 
 def genome(links, hidden=(), biases=(0.0,)):
@@ -44,7 +57,7 @@ def test_add_node_bookkeeping() -> None:
     g = genome([(0, 0, 2, 0.7), (1, 1, 2, -0.4)])
     tracker = InnovationTracker(next_innovation=2, next_node=3)
     rng = np.random.default_rng(0)
-    child = add_node(g, rng, tracker)
+    child = add_node(g, rng, ZERO_HIDDEN_BIAS, tracker)
     split = next(c for c in child.connections if not c.enabled)
     new = [c for c in child.connections if c.innovation >= 2]
     assert [n.id for n in child.nodes] == [0, 1, 2, 3]
@@ -57,12 +70,54 @@ def test_add_node_bookkeeping() -> None:
     ]
     assert child.complexity == g.complexity + 1 + 2 - 1
     # the same split in the same generation reuses the numbers; a new generation does not
-    twin = add_node(g, np.random.default_rng(0), tracker)
+    twin = add_node(g, np.random.default_rng(0), ZERO_HIDDEN_BIAS, tracker)
     assert twin == child
     tracker.new_generation()
-    later = add_node(g, np.random.default_rng(0), tracker)
+    later = add_node(g, np.random.default_rng(0), ZERO_HIDDEN_BIAS, tracker)
     assert {c.innovation for c in later.connections} == {0, 1, 4, 5}
     assert later.node(4).kind == "hidden"
+
+
+def test_new_hidden_biases_spread_over_minus_one_one() -> None:
+    """NEAT4J gives a new hidden node a bias from U(-1, 1): 500 splits with a fixed seed cover
+    both signs and come near both ends, never beyond them."""
+    g = genome([(0, 0, 2, 0.7)])
+    rng = np.random.default_rng(11)
+    biases = np.array(
+        [add_node(g, rng, CFG, InnovationTracker(1, 3)).node(3).bias for _ in range(500)]
+    )
+    assert biases.min() >= -1.0
+    assert biases.max() <= 1.0
+    assert biases.min() < -0.95
+    assert biases.max() > 0.95
+    assert np.mean(biases > 0) == pytest.approx(0.5, abs=0.07)
+    assert np.histogram(biases, bins=4, range=(-1, 1))[0].min() > 90  # about 125 per quarter
+
+
+def test_steepness_is_perturbed_in_about_ten_percent_of_output_nodes() -> None:
+    """Per output node, p = 0.10: k += U(-0.5, 0.5); hidden nodes and inputs never change."""
+    g = make_genome(
+        2,
+        3,
+        [*io_nodes(2, 3, [0.0] * 3, [0.3, -0.2, 0.9]), NodeGene(5, "hidden", 0.0, "tanh")],
+        [ConnectionGene(0, 0, 2, 1.0)],
+    )
+    rng = np.random.default_rng(12)
+    changed, deltas = 0, []
+    for _ in range(1000):
+        child = perturb_steepness(g, rng, CFG)
+        assert child.node(5) == g.node(5)
+        for o in (2, 3, 4):
+            d = child.node(o).steepness - g.node(o).steepness
+            if d != 0.0:
+                changed += 1
+                deltas.append(d)
+    assert changed / 3000 == pytest.approx(0.10, abs=0.015)
+    assert max(abs(d) for d in deltas) <= 0.5
+    assert max(deltas) > 0.45
+    assert min(deltas) < -0.45
+    fixed = dataclasses.replace(CFG, evolve_steepness=False, steepness_mutation_rate=1.0)
+    assert perturb_steepness(g, rng, fixed) == g
 
 
 def test_add_connection_shares_innovations_within_a_generation() -> None:
@@ -166,11 +221,53 @@ def test_offspring_allocation(shared, sizes, total, expected) -> None:
     assert sum(counts) == total
 
 
-def test_shared_scores_shift_negative_scores() -> None:
-    scores = np.array([-3.0, -1.0, -2.0, 5.0])
+def test_scores_are_shifted_only_when_one_is_negative() -> None:
+    """NEAT4J allocates on raw scores; a negative score shifts them all so the worst is 0."""
     rep = genome([(0, 0, 2, 1.0)])
     species = [Species(0, rep, 0, members=[0, 1, 2]), Species(1, rep, 0, members=[3])]
-    assert shared_scores(scores, species) == pytest.approx([(0 + 2 + 1) / 3, 8.0])
+    negative = shifted_scores(np.array([-3.0, -1.0, -2.0, 5.0]), CFG)
+    assert shared_scores(negative, species) == pytest.approx([(0 + 2 + 1) / 3, 8.0])
+    raw = shifted_scores(np.array([1.0, 3.0, 2.0, 0.5]), CFG)
+    assert shared_scores(raw, species) == pytest.approx([2.0, 0.5])
+    always = shifted_scores(np.array([1.0, 3.0, 2.0, 0.5]), NeatConfig(score_shift="always"))
+    assert shared_scores(always, species) == pytest.approx([1.5, 0.0])
+
+
+def test_age_factor_by_hand() -> None:
+    """NEAT4J adjustFitness: age > 80 -> x0.7, age < 10 -> x1.2, otherwise x1."""
+    assert [age_factor(a, CFG) for a in (0, 9, 10, 80, 81, 300)] == [1.2, 1.2, 1.0, 1.0, 0.7, 0.7]
+    off = NeatConfig(old_penalty=1.0, youth_boost=1.0)
+    assert {age_factor(a, off) for a in (0, 50, 100)} == {1.0}
+
+
+def test_crossover_children_are_mutated() -> None:
+    """Every non-elite child of a 2-member pool with crossover_fraction = 1 is a crossover; with
+    mutate_crossover_children they also carry mutations (weights perturbed with p = 1 here), so
+    none equals a plain crossover of the two parents, which it does with the key off."""
+    a = genome([(0, 0, 2, 1.0), (1, 1, 2, 2.0)], biases=(0.1,))
+    b = genome([(0, 0, 2, -1.0), (1, 1, 2, -2.0)], biases=(0.9,))
+    cfg = NeatConfig(
+        crossover_fraction=1.0, survival_threshold=1.0, weight_mutation_rate=1.0, elitism=0
+    )
+    scores = np.array([2.0, 1.0])
+    plain = {
+        tuple(c.weight for c in crossover(x, y, np.random.default_rng(s), cfg).connections)
+        for s in range(50)
+        for x, y in ((a, b), (b, a))
+    }
+    assert plain == {(1.0, 2.0), (1.0, -2.0), (-1.0, 2.0), (-1.0, -2.0)}
+    for flag, expect_plain in ((True, False), (False, True)):
+        kids = breed_species(
+            [0, 1],
+            40,
+            [a, b],
+            scores,
+            np.random.default_rng(13),
+            dataclasses.replace(cfg, mutate_crossover_children=flag),
+            InnovationTracker(2, 4),
+        )
+        weights = {tuple(c.weight for c in k.connections) for k in kids}
+        assert (weights <= plain) is expect_plain
 
 
 def test_threshold_steers_towards_target() -> None:

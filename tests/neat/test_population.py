@@ -6,10 +6,12 @@ import dataclasses
 import json
 
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.config import NeatConfig
+from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import genome_to_dict
 from swarmtai.neat.population import Population
 from swarmtai.xor import XOR_CONFIG, run_xor, xor_fitness
@@ -137,3 +139,64 @@ def test_xor_is_solved() -> None:
     """A fast XOR check of the whole loop: seeds 0-2 all solve within 150 generations."""
     generations = [run_xor(seed) for seed in range(3)]
     assert all(g is not None and g < 150 for g in generations), generations
+
+
+def _two_species_population(cfg: NeatConfig, ages: tuple[int, int]) -> Population:
+    """20 genomes: 10 with the single link 0 -> 2 (species A), 10 with 1 -> 2 (species B), far
+    apart (delta = 2 > threshold 1); structural mutations off so children stay in their
+    parents' species. The species are pre-made with the given ages at generation 0."""
+    from swarmtai.neat.genome import ConnectionGene, io_nodes, make_genome
+    from swarmtai.neat.species import Species
+
+    def one_link(src: int, weight: float) -> Genome:
+        return make_genome(2, 1, io_nodes(2, 1, [0.0]), [ConnectionGene(src, src, 2, weight)])
+
+    genomes = [one_link(0, 0.1 * k) for k in range(10)] + [one_link(1, 0.1 * k) for k in range(10)]
+    pop = Population(2, 1, cfg, np.random.default_rng(21), initial=genomes)
+    pop.species = [Species(0, genomes[0], -ages[0]), Species(1, genomes[10], -ages[1])]
+    pop.next_species_id = 2
+    return pop
+
+
+STRUCTURE_OFF = NeatConfig(
+    population=20, add_node_rate=0.0, add_connection_rate=0.0, threshold=1.0, threshold_step=0.0
+)
+
+
+def _species_a(pop: Population) -> int:
+    return sum(1 for g in pop.ask() if g.connections[0].src == 0)
+
+
+def test_age_scaling_allocates_offspring() -> None:
+    """Equal raw scores 1.0; A is 100 generations old (x0.7), B is new (x1.2): A gets
+    20 * 0.7 / 1.9 = 7.37 -> 7 offspring and B 12.63 -> 13. Without the scaling: 10 and 10."""
+    pop = _two_species_population(STRUCTURE_OFF, ages=(100, 0))
+    pop.tell(np.ones(20))
+    assert _species_a(pop) == 7
+    flat = dataclasses.replace(STRUCTURE_OFF, old_penalty=1.0, youth_boost=1.0)
+    pop = _two_species_population(flat, ages=(100, 0))
+    pop.tell(np.ones(20))
+    assert _species_a(pop) == 10
+
+
+def test_neat4j_stagnation_counts_a_rising_average_as_improvement() -> None:
+    """Species B once had a member scoring 5 (its best score ever), and its members now score
+    0.1 + 0.08 g in generation g: its best never rises, its average does. NEAT4J's rule
+    (average or best) keeps B alive; the best-score rule removes it after ``stagnation`` = 3
+    generations. A holds the champion (score 2) and is never removed."""
+
+    def scores(pop: Population) -> npt.NDArray[np.float64]:
+        rising = 0.1 + 0.08 * pop.generation
+        return np.array([2.0 if g.connections[0].src == 0 else rising for g in pop.ask()])
+
+    results = {}
+    for rule in ("neat4j", "best"):
+        cfg = dataclasses.replace(
+            STRUCTURE_OFF, stagnation=3, youth_boost=1.0, stagnation_rule=rule
+        )
+        pop = _two_species_population(cfg, ages=(20, 20))
+        pop.species[1].best_score = 5.0
+        for _ in range(8):
+            pop.tell(scores(pop))
+        results[rule] = sorted(s.id for s in pop.species)
+    assert results == {"neat4j": [0, 1], "best": [0]}
