@@ -1,16 +1,20 @@
 """The fused step of the swarm simulator, in two layouts sharing one body.
 
-The per-robot and per-world work of a step (DESIGN.md §2-4, mirrored by
+The per-robot and per-world work of a step (docs/model.md, mirrored by
 :mod:`swarmtai.sim.reference`) is written once, as ``ti.func`` bodies:
 
-1. sense (:func:`_think`): ray-cast proximity rings, count / station / energy / charging inputs;
-2. network (:func:`_think`): nodes in topological order, recurrent links read the previous
-   step (§5). Node values are flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this
+1. sense (:func:`_sense`): ray-cast proximity rings, count / station / energy / charging inputs,
+   on every ``sensor_period``-th step (the original's 5 Hz sensors); in between every input
+   holds its last reading (:func:`_hold_inputs`);
+2. network (:func:`_think`): nodes in topological order, each ``act(k * (b + sum w x))`` with
+   its steepness k, recurrent links read the previous step (docs/evolution.md). Node values are
+   flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this
    step's and the previous step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity``
    (parity = step % 2), and a link's code ``2 * src + recurrent`` selects its slot by XOR;
 3. act (:func:`_think`): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; ``o2 > 0.5``
    stops both wheels; the exact arc move is proposed;
-4. collide (:func:`_collide`): the deterministic rule; apply (:func:`_apply`);
+4. collide: the simultaneous stop rule (:func:`_collide`) or the sequential slide rule
+   (:func:`_slide`, the original's Simbad response at its mean factors); apply;
 5. settle (:func:`_settle`, sharing): station claim/keep/release, drain, charge, death;
    statistics in float64, 5 s position samples, optional full trace.
 
@@ -59,6 +63,8 @@ P_DRAIN_MOTOR = KERNEL_PARAMS.index("drain_motor")
 P_CHARGE_RATE = KERNEL_PARAMS.index("charge_rate")
 P_CHARGE_TOL = KERNEL_PARAMS.index("charge_tolerance")
 P_CHARGE_DIST = KERNEL_PARAMS.index("charge_distance")
+P_WALL_SLIDE = KERNEL_PARAMS.index("wall_slide")
+P_ROBOT_SLIDE = KERNEL_PARAMS.index("robot_slide")
 
 # Slots of the per-robot scratch array.
 S_VL, S_VR, S_QX, S_QY, S_QTH, S_OLDX, S_OLDY, S_OK = range(8)
@@ -71,6 +77,9 @@ N_WORLD = 3
 
 # Phases (layouts) of run_step.
 WORLD, START, THINK, COLLIDE, SETTLE = range(5)
+
+# Collision rules (sim.collision): the simultaneous stop rule, or the sequential slide rule.
+STOP, SLIDE = range(2)
 
 N_OUT = 3
 
@@ -86,7 +95,7 @@ Consts = namedtuple(
     " grid_n half rad wheel_base vmax dt obs_range rob_range count_range sta_range emax"
     " drain_idle drain_motor charge_gain dt64 vmax64 tol_sq rad_sq two_r_sq sta_sq limit"
     " obs_reach_sq rob_reach_sq sta_reach count_sq rob_ray0 sta_ray0 cell_size charge_sq"
-    " sensor_period",
+    " sensor_period wall_slide robot_slide",
 )
 
 
@@ -360,6 +369,87 @@ def _collide(A: ti.template(), C: ti.template(), w: i32, r: i32):
 
 
 @ti.func
+def _free(A: ti.template(), C: ti.template(), w: i32, r: i32, qx: f32, qy: f32) -> i32:
+    """What robot ``r`` at (qx, qy) would overlap: -2 a wall, else the lowest-index robot, -1
+    nothing. Other robots stand where the sequential rule has them: robots before ``r`` where
+    they have been moved to this step, robots after it where they stood."""
+    hit = -1
+    if ti.abs(qx) > C.limit or ti.abs(qy) > C.limit:
+        hit = -2
+    x0, x1, y0, y1 = _neighbour_cells(A, C, w, r)
+    for cx in range(x0, x1 + 1):
+        for cy in range(y0, y1 + 1):
+            nb = cx * C.grid_n + cy
+            for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
+                j = A.grid_items[w, q]
+                if j != r and hit != -2 and (hit == -1 or j < hit):
+                    jx = A.pose[w, j, 0]
+                    jy = A.pose[w, j, 1]
+                    if j < r:
+                        jx = A.scratch[w, j, S_QX]
+                        jy = A.scratch[w, j, S_QY]
+                    if (qx - jx) * (qx - jx) + (qy - jy) * (qy - jy) < C.two_r_sq:
+                        hit = j
+    return hit
+
+
+@ti.func
+def _slide(A: ti.template(), C: ti.template(), w: i32):
+    """Step 4, ``collision = slide``: Simbad's response made deterministic (the original's
+    ``PhysicalEngine2`` with its random factors at their means), robots in index order. A robot
+    whose move is blocked has its displacement redirected: against a wall, projected on the wall
+    (x ``wall_slide`` = 0.3); against a robot, its component towards that robot removed
+    (x ``robot_slide`` = 0.75). If the redirected move still overlaps, the robot's translation
+    is zeroed (it still turns). Each accepted position is written to the proposal slots, so
+    later robots see it, and S_OK says whether the robot moves."""
+    for r in range(C.n_robots):
+        px = A.pose[w, r, 0]
+        py = A.pose[w, r, 1]
+        qx = A.scratch[w, r, S_QX]
+        qy = A.scratch[w, r, S_QY]
+        hit = _free(A, C, w, r, qx, qy)
+        ok = 1
+        if hit != -1:
+            dx = qx - px
+            dy = qy - py
+            if hit == -2:
+                if ti.abs(qx) > C.limit:
+                    dx = 0.0
+                if ti.abs(qy) > C.limit:
+                    dy = 0.0
+                dx = dx * C.wall_slide
+                dy = dy * C.wall_slide
+            else:
+                jx = A.pose[w, hit, 0]
+                jy = A.pose[w, hit, 1]
+                if hit < r:
+                    jx = A.scratch[w, hit, S_QX]
+                    jy = A.scratch[w, hit, S_QY]
+                nx = px - jx
+                ny = py - jy
+                norm = ti.sqrt(nx * nx + ny * ny)
+                if norm > 0.0:
+                    nx = nx / norm
+                    ny = ny / norm
+                along = dx * nx + dy * ny
+                if along < 0.0:
+                    dx = dx - along * nx
+                    dy = dy - along * ny
+                dx = dx * C.robot_slide
+                dy = dy * C.robot_slide
+            qx = px + dx
+            qy = py + dy
+            if _free(A, C, w, r, qx, qy) != -1:
+                ok = 0
+        if ok == 0:
+            qx = px
+            qy = py
+        A.scratch[w, r, S_QX] = qx
+        A.scratch[w, r, S_QY] = qy
+        A.scratch[w, r, S_OK] = ti.cast(ok, f32)
+
+
+@ti.func
 def _settle(
     A: ti.template(), C: ti.template(), w: i32, t: i32, sharing: ti.template(), trace: ti.template()
 ):
@@ -463,6 +553,7 @@ def run_step(
     node_stride: i32,
     grid_n: i32,
     sensor_period: i32,
+    collision: i32,
     params: ND(dtype=f64, ndim=1),
     rays: ND(dtype=f32, ndim=2),
     init_pose: ND(dtype=f32, ndim=3),
@@ -549,6 +640,8 @@ def run_step(
     two_r_sq = 4.0 * rad * rad
     sta_sq = sta_radius * sta_radius
     charge_sq = ti.cast(params[P_CHARGE_DIST] * params[P_CHARGE_DIST], f32)
+    wall_slide = ti.cast(params[P_WALL_SLIDE], f32)
+    robot_slide = ti.cast(params[P_ROBOT_SLIDE], f32)
     limit = half - rad
     obs_reach_sq = (2.0 * rad + obs_range) * (2.0 * rad + obs_range)
     rob_reach_sq = (2.0 * rad + rob_range) * (2.0 * rad + rob_range)
@@ -598,6 +691,8 @@ def run_step(
             cell_size,
             charge_sq,
             sensor_period,
+            wall_slide,
+            robot_slide,
         )
     )
     if ti.static(phase == WORLD):
@@ -611,8 +706,11 @@ def run_step(
                     _build_grid(A, C, w)
                 for r in range(n_robots):
                     _think(A, C, w, r, t, sharing, trace)
-                for r in range(n_robots):
-                    _collide(A, C, w, r)
+                if collision == STOP:
+                    for r in range(n_robots):
+                        _collide(A, C, w, r)
+                else:
+                    _slide(A, C, w)
                 _settle(A, C, w, t, sharing, trace)
     if ti.static(phase == START):
         for w in range(n_worlds):
@@ -622,7 +720,10 @@ def run_step(
             _think(A, C, i // n_robots, i % n_robots, t0, sharing, trace)
     if ti.static(phase == COLLIDE):
         for i in range(n_worlds * n_robots):
-            _collide(A, C, i // n_robots, i % n_robots)
+            if collision == STOP:
+                _collide(A, C, i // n_robots, i % n_robots)
+            elif i % n_robots == 0:  # the sequential rule: one thread per world
+                _slide(A, C, i // n_robots)
     if ti.static(phase == SETTLE):
         for w in range(n_worlds):
             _settle(A, C, w, t0, sharing, trace)

@@ -87,11 +87,17 @@ def format_random_population(result: dict[str, Any]) -> str:
         f"{result['trials']} trials {' '.join(result['overrides'])}".rstrip(),
         f"{'seed':<6}{'best fitness':>14}{'mean fitness':>14}{'with a survivor':>17}",
     ]
+    energy = result["task"] == "sharing"  # without energy every robot survives
+
+    def share(value: float) -> str:
+        return f"{100 * value:>16.1f}%" if energy else f"{'-':>17}"
+
     for row in result["seeds"]:
         lines.append(
             f"{row['seed']:<6}{row['best_fitness']:>14.3f}{row['mean_fitness']:>14.3f}"
-            f"{100 * row['survivor_share']:>16.1f}%"
+            f"{share(row['survivor_share'])}"
         )
-    share = 100 * result["survivor_share"]
-    lines.append(f"{'mean':<6}{result['best_fitness']:>14.3f}{'':>14}{share:>16.1f}%")
+    lines.append(
+        f"{'mean':<6}{result['best_fitness']:>14.3f}{'':>14}{share(result['survivor_share'])}"
+    )
     return "\n".join(lines)

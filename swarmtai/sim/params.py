@@ -38,7 +38,7 @@ class SimParams:
     station_radius: float = 0.04
     """Charging station: a disc of a robot's size at the origin, as the station sensors see it
     (§4.1; the original's station is an agent with the robots' 0.04 m bounding sphere)."""
-    charge_distance: float = 0.04
+    charge_distance: float = 0.005
     """A robot can charge only while its centre is within this distance of the station's
     centre. The original code takes it as an argument whose value is not published; the default
     is calibrated against the paper's empirical survival rate of random genomes (docs/model.md,
@@ -57,6 +57,16 @@ class SimParams:
     charge_tolerance: float = 0.0025
     """A robot may begin charging only if it moved less than 2.5 mm in the step, and keeps
     charging while it stays within 2.5 mm of where it began (original code)."""
+    collision: str = "stop"
+    """``stop``: a move that would overlap a wall or another robot (where it stands or where it
+    moves to) is not made, for all robots at once; ``slide``: the original's Simbad response
+    made deterministic, robots in index order: a blocked move slides along the wall (x
+    ``wall_slide``) or around the robot (x ``robot_slide``), and is dropped only if the slide
+    still overlaps (docs/model.md, "Collisions")."""
+    wall_slide: float = 0.3
+    """Slide factor against a wall: the mean of Simbad's 0.2 (0.5 + 2u), u ~ U(0, 1)."""
+    robot_slide: float = 0.75
+    """Slide factor against a robot: the mean of Simbad's 0.5 (0.5 + 2u)."""
     cluster_distance: float = 0.25
     """Two robots closer than this are in the same cluster (b_cl, Eq. 4)."""
     wall_margin: float = 0.1
@@ -93,6 +103,8 @@ class SimParams:
             "charge_rate",
             "charge_tolerance",
             "charge_distance",
+            "wall_slide",
+            "robot_slide",
             "wall_margin",
             "min_separation",
         ]
@@ -102,6 +114,10 @@ class SimParams:
         for name in non_negative:
             if not getattr(self, name) >= 0:
                 raise SwarmtaiError(f"sim.{name} must be >= 0, got {getattr(self, name)!r}")
+        if self.collision not in COLLISIONS:
+            raise SwarmtaiError(
+                f"sim.collision must be one of {', '.join(COLLISIONS)}, got {self.collision!r}"
+            )
         if not self.robot_radius <= self.wall_margin < self.arena_half:
             raise SwarmtaiError(
                 "sim.wall_margin must lie between the robot radius and the arena's half width"
@@ -135,5 +151,9 @@ KERNEL_PARAMS = (
     "charge_rate",
     "charge_tolerance",
     "charge_distance",
+    "wall_slide",
+    "robot_slide",
 )
+COLLISIONS = ("stop", "slide")
+"""The collision rules; the index is the kernel's code."""
 """The run-time parameters the kernel reads, in the order of its float64 parameter vector."""

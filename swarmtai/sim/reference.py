@@ -201,15 +201,61 @@ class _World:
                     return False
             return True
 
-        accepted = [free(r) for r in range(n)]
         old_x, old_y = self.x.copy(), self.y.copy()
+        if p.collision == "slide":
+            self._slide(proposed)
+        else:
+            accepted = [free(r) for r in range(n)]
+            for r in range(n):
+                if accepted[r]:
+                    self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
         for r in range(n):
-            if accepted[r]:
-                self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
             self.theta[r] = proposed[r][2]
         if self.task.sharing:
             self._energy(t, wheels, old_x, old_y)
         return inputs, outputs, wheels
+
+    def _blocker(self, r: int, qx: float, qy: float) -> int:
+        """The first obstacle robot ``r`` at (qx, qy) would overlap: -2 a wall, j a robot (at
+        its position so far this step), -1 none."""
+        p = self.p
+        limit = p.arena_half - p.robot_radius
+        if abs(qx) > limit or abs(qy) > limit:
+            return -2
+        for j in range(self.n):
+            if j != r and (qx - self.x[j]) ** 2 + (qy - self.y[j]) ** 2 < (2 * p.robot_radius) ** 2:
+                return j
+        return -1
+
+    def _slide(self, proposed: list[tuple[float, float, float]]) -> None:
+        """Step 4 with ``collision = slide`` (see the kernel's ``_slide``): robots in index
+        order; a blocked move slides along the wall (x wall_slide) or loses its component
+        towards the robot in the way (x robot_slide); a slide that still overlaps is dropped."""
+        p = self.p
+        limit = p.arena_half - p.robot_radius
+        for r in range(self.n):
+            px, py = self.x[r], self.y[r]
+            qx, qy = proposed[r][0], proposed[r][1]
+            hit = self._blocker(r, qx, qy)
+            if hit != -1:
+                dx, dy = qx - px, qy - py
+                if hit == -2:
+                    dx = 0.0 if abs(qx) > limit else dx
+                    dy = 0.0 if abs(qy) > limit else dy
+                    dx, dy = dx * p.wall_slide, dy * p.wall_slide
+                else:
+                    nx, ny = px - self.x[hit], py - self.y[hit]
+                    norm = math.hypot(nx, ny)
+                    if norm > 0.0:
+                        nx, ny = nx / norm, ny / norm
+                    along = dx * nx + dy * ny
+                    if along < 0.0:
+                        dx, dy = dx - along * nx, dy - along * ny
+                    dx, dy = dx * p.robot_slide, dy * p.robot_slide
+                qx, qy = px + dx, py + dy
+                if self._blocker(r, qx, qy) != -1:
+                    qx, qy = px, py
+            self.x[r], self.y[r] = qx, qy
 
     def _energy(self, t: int, wheels: npt.NDArray, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
         """Station ownership, charging, drain and death (§4.1, DESIGN.md §4)."""

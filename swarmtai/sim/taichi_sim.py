@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, layout
-from swarmtai.sim.params import KERNEL_PARAMS, SimParams
+from swarmtai.sim.params import COLLISIONS, KERNEL_PARAMS, SimParams
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
 from swarmtai.tasks.base import Task
 
@@ -218,6 +218,7 @@ class TaichiSimulator:
             2 * buf.nodes,
             grid_n,
             p.sensor_period,
+            COLLISIONS.index(p.collision),
         ]
         arrays = [
             *inputs,
