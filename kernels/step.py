@@ -346,7 +346,7 @@ def _think(
 @ti.func
 def _collide(A: ti.template(), C: ti.template(), w: i32, r: i32):
     """Step 4: accept robot ``r``'s proposal only if it overlaps no wall and neither the
-    previous nor the proposed position of any other robot (DESIGN.md §2)."""
+    previous nor the proposed position of any other robot (docs/model.md, the stop rule)."""
     qx = A.scratch[w, r, S_QX]
     qy = A.scratch[w, r, S_QY]
     ok = 1
@@ -369,10 +369,22 @@ def _collide(A: ti.template(), C: ti.template(), w: i32, r: i32):
 
 
 @ti.func
+def _placed(A: ti.template(), w: i32, j: i32, r: i32):
+    """Where robot ``j`` stands while robot ``r`` is moved by the sequential slide rule: robots
+    before ``r`` where they moved this step (their proposal slots), the others where they
+    stood."""
+    x = A.pose[w, j, 0]
+    y = A.pose[w, j, 1]
+    if j < r:
+        x = A.scratch[w, j, S_QX]
+        y = A.scratch[w, j, S_QY]
+    return x, y
+
+
+@ti.func
 def _free(A: ti.template(), C: ti.template(), w: i32, r: i32, qx: f32, qy: f32) -> i32:
-    """What robot ``r`` at (qx, qy) would overlap: -2 a wall, else the lowest-index robot, -1
-    nothing. Other robots stand where the sequential rule has them: robots before ``r`` where
-    they have been moved to this step, robots after it where they stood."""
+    """What robot ``r`` at (qx, qy) would overlap: -2 a wall, else the lowest-index robot (where
+    :func:`_placed` has it), -1 nothing."""
     hit = -1
     if ti.abs(qx) > C.limit or ti.abs(qy) > C.limit:
         hit = -2
@@ -383,11 +395,7 @@ def _free(A: ti.template(), C: ti.template(), w: i32, r: i32, qx: f32, qy: f32) 
             for q in range(A.grid_start[w, nb], A.grid_start[w, nb + 1]):
                 j = A.grid_items[w, q]
                 if j != r and hit != -2 and (hit == -1 or j < hit):
-                    jx = A.pose[w, j, 0]
-                    jy = A.pose[w, j, 1]
-                    if j < r:
-                        jx = A.scratch[w, j, S_QX]
-                        jy = A.scratch[w, j, S_QY]
+                    jx, jy = _placed(A, w, j, r)
                     if (qx - jx) * (qx - jx) + (qy - jy) * (qy - jy) < C.two_r_sq:
                         hit = j
     return hit
@@ -420,11 +428,7 @@ def _slide(A: ti.template(), C: ti.template(), w: i32):
                 dx = dx * C.wall_slide
                 dy = dy * C.wall_slide
             else:
-                jx = A.pose[w, hit, 0]
-                jy = A.pose[w, hit, 1]
-                if hit < r:
-                    jx = A.scratch[w, hit, S_QX]
-                    jy = A.scratch[w, hit, S_QY]
+                jx, jy = _placed(A, w, hit, r)
                 nx = px - jx
                 ny = py - jy
                 norm = ti.sqrt(nx * nx + ny * ny)

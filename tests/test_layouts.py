@@ -44,3 +44,22 @@ def test_layouts_agree_bit_for_bit(taichi_cpu, task_name, robots, layout, device
 def test_auto_layout_per_backend(taichi_cpu) -> None:
     sim = TaichiSimulator(get_task("sharing"))
     assert (sim.layout, sim.device) == ("world", False)
+
+
+@pytest.mark.parametrize("robots", [5, 30])
+def test_layouts_agree_under_the_slide_rule(taichi_cpu, robots: int) -> None:
+    """The sequential slide rule runs one thread per world in the robot layout: same results."""
+    import dataclasses
+
+    task = get_task("sharing", robots)
+    params = dataclasses.replace(SimParams(), collision="slide")
+    rng = np.random.default_rng(40 + robots)
+    phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=d)) for d in (0.0, 4.0)]
+    poses = random_poses(2, robots, params, rng, avoid_station=True)
+    ref = TaichiSimulator(task, params).run(phenotypes, poses, steps=600, trace=True)
+    other = TaichiSimulator(task, params, layout="robot", device_arrays=True).run(
+        phenotypes, poses, steps=600, trace=True
+    )
+    for field in FIELDS:
+        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
+    assert np.array_equal(ref.trace.pose, other.trace.pose)
