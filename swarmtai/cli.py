@@ -451,7 +451,8 @@ def bench_scaling_command(steps: int, as_json: bool, arch: str) -> None:
 @click.option(
     "--swarm-defaults",
     is_flag=True,
-    help="Use DESIGN.md §5's mutation rates instead of the NEAT paper's XOR setup.",
+    help="Use the swarm paper's mutation rates (10% x U(-0.5, 0.5)) instead of the NEAT "
+    "paper's XOR setup.",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def bench_xor_command(

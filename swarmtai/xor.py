@@ -27,11 +27,11 @@ XOR_CONFIG = NeatConfig(
 )
 """The NEAT paper's XOR setup where it differs from the swarm defaults (Stanley & Miikkulainen
 2002, §4.1): population 150 and weights mutated in 80% of cases, here per connection with a
-perturbation of U(-1, 1). The swarm paper's 10% x U(-0.5, 0.5) (DESIGN.md §5) tuned for large
+perturbation of U(-1, 1). The swarm paper's 10% x U(-0.5, 0.5) (§3.2), tuned for large
 input layers is much slower on a 2-input problem (``swarm_defaults=True`` to measure it)."""
 
 SWARM_XOR_CONFIG = NeatConfig(population=150, allow_recurrent=False)
-"""DESIGN.md §5's rates unchanged, feed-forward, population 150."""
+"""The swarm paper's rates (§3.2) unchanged, feed-forward, population 150."""
 
 
 def xor_outputs(genome: Genome) -> npt.NDArray[np.float64]:
@@ -65,7 +65,7 @@ def bench_xor(
     swarm_defaults: bool = False,
     **overrides: Any,
 ) -> dict[str, Any]:
-    """Success rate and generations to solve over ``runs`` seeded runs (DESIGN.md §7 fields).
+    """Success rate and generations to solve over ``runs`` seeded runs.
 
     Run ``r`` uses seed ``seed + r``; ``generations`` lists each run's result (None: unsolved).
     """

@@ -1,4 +1,4 @@
-"""Genome model and the swarmtai-genome/2 JSON format (docs/formats.md), with v1 files."""
+"""Genome model and the swarmtai-genome/2 JSON format, with v1 files."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 A genome is a list of node genes (inputs, outputs, hidden) and connection genes carrying NEAT's
 historical markings (Stanley & Miikkulainen 2002, §2.2). Input nodes have ids ``0..n-1`` in input
-order and outputs ``n..n+k-1`` in output order (docs/formats.md).
+order and outputs ``n..n+k-1`` in output order (README, "Genome files").
 
 A non-input node computes ``act(k * (sum_j w_j x_j + b))`` with its bias ``b`` and steepness ``k``.
 Outputs are sigmoids whose steepness evolves, as the per-node sigmoid factor of NEAT4J, the NEAT

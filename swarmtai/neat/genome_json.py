@@ -1,4 +1,4 @@
-"""Genome files: the ``swarmtai-genome/2`` JSON format (docs/formats.md).
+"""Genome files: the ``swarmtai-genome/2`` JSON format (README, "Genome files").
 
 ``{"format": "swarmtai-genome/2", "inputs": n, "outputs": 3, "nodes": [...], "connections": [...]}``
 
