@@ -35,7 +35,8 @@ class Simulator(Protocol):
         steps: int | None = None,
         trace: bool = False,
     ) -> SimResult:
-        """Simulate every genome in every trial (poses (T, R, 3) shared by all genomes)."""
+        """Simulate every genome in every trial: poses (T, R, 3) shared by all genomes, or
+        (G, T, R, 3), each genome's own trials."""
 
 
 @dataclass(frozen=True)
@@ -58,7 +59,7 @@ def evaluate(
     *,
     trace: bool = False,
 ) -> Evaluation:
-    """Simulate ``genomes`` in the trials ``poses`` (T, R, 3) and score them."""
+    """Simulate ``genomes`` in the trials ``poses`` ((T, R, 3) or (G, T, R, 3)) and score them."""
     return evaluate_phenotypes(simulator, [compile_genome(g) for g in genomes], poses, trace=trace)
 
 
