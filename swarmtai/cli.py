@@ -1,4 +1,4 @@
-"""The ``swarmtai`` command line (DESIGN.md §7).
+"""The ``swarmtai`` command line (README, "Command line").
 
 Every user error ends with one line ``error: ...`` on stderr and exit code 2.
 """
@@ -115,7 +115,7 @@ def evaluate(
 
 
 def _write_trace(path: Path, trace: Any) -> None:
-    """Write the trace of the first genome's trials atomically (DESIGN.md §7 shapes)."""
+    """Write the trace of the first genome's trials atomically (shapes: README, evaluate)."""
     from swarmtai.fileio import write_atomic
 
     arrays = {

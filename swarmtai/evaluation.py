@@ -46,7 +46,7 @@ class Evaluation:
     trial_fitness: npt.NDArray[np.float64]
     """(G, T) task fitness of every trial."""
     fitness: npt.NDArray[np.float64]
-    """(G,) harmonic mean over trials (DESIGN.md §3)."""
+    """(G,) harmonic mean over trials (paper §3.2)."""
     behaviours: dict[str, npt.NDArray[np.float64]]
     """Every behaviour characterisation of the task: name -> (G, D)."""
     result: SimResult

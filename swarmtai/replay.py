@@ -34,7 +34,7 @@ OUTPUT_NAMES = ("left", "right", "stop")
 
 
 def input_names(task: Task) -> list[str]:
-    """Names of the network inputs, in input order (DESIGN.md §2)."""
+    """Names of the network inputs, in input order (paper §3.1, §4.1; README, "Genome files")."""
     names = [f"obstacle_{k}" for k in range(8)] + [f"robot_{k}" for k in range(8)]
     if task.sharing:
         return [*names, *(f"station_{k}" for k in range(8)), "energy", "charging"]

@@ -99,9 +99,10 @@ class Population:
             self.genomes, self.species, self.threshold, self.next_species_id, gen, cfg
         )
         best_index = int(np.argmax(values))
-        adjusted = shifted_scores(values, cfg).copy()
+        ages = np.ones(len(values))
         for s in species:
-            adjusted[s.members] *= age_factor(gen - s.created, cfg)
+            ages[s.members] = age_factor(gen - s.created, cfg)
+        adjusted = shifted_scores(values, cfg) * ages
         for s in species:
             top = float(values[s.members].max())
             average = float(adjusted[s.members].mean())
