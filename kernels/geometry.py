@@ -1,4 +1,4 @@
-"""Geometry helpers of the fused step (DESIGN.md §2), in float32.
+"""Geometry helpers of the fused step (docs/model.md), in float32.
 
 They mirror :mod:`swarmtai.sim.reference` one for one; see there for the plain-Python form.
 """
@@ -51,7 +51,7 @@ def arc_move(
     x: ti.f32, y: ti.f32, th: ti.f32, vl: ti.f32, vr: ti.f32, wheel_base: ti.f32, dt: ti.f32
 ):
     """Differential drive with exact arc integration: chord 2 (v/w) sin(w dt/2) along
-    theta + w dt/2 (DESIGN.md §2). Returns the proposed (x, y) and the wrapped heading."""
+    theta + w dt/2 (docs/model.md). Returns the proposed (x, y) and the wrapped heading."""
     v = 0.5 * (vl + vr)
     omega = (vr - vl) / wheel_base
     half = 0.5 * omega * dt

@@ -22,7 +22,7 @@ Two layouts drive these bodies (the compile-time ``phase`` argument of :func:`ru
 
 - ``WORLD`` (CPU): one launch runs steps ``t0..t1`` with the outermost loop parallel over worlds
   (world ``w`` is genome ``w // n_trials``, trial ``w % n_trials``) and the robots and steps serial
-  inside (STACK_NOTES.md: what the CPU backend runs fastest).
+  inside (docs/performance.md: what the CPU backend runs fastest).
 - ``START``, then per step ``THINK`` (parallel over world x robot), ``COLLIDE`` (world x robot)
   and ``SETTLE`` (per world) (GPU): a GPU needs far more threads than there are worlds.
 

@@ -3,9 +3,9 @@
 A configuration has five sections:
 
 - ``run`` -- task, generations, trials, post-evaluation trials, seed;
-- ``neat`` -- :class:`swarmtai.neat.config.NeatConfig` (DESIGN.md §5);
-- ``search`` -- the scoring mode and its parameters (DESIGN.md §5);
-- ``sim`` -- :class:`swarmtai.sim.params.SimParams` (robots, sensors, energy; DESIGN.md §2-4);
+- ``neat`` -- :class:`swarmtai.neat.config.NeatConfig` (docs/evolution.md);
+- ``search`` -- the scoring mode and its parameters (docs/evolution.md);
+- ``sim`` -- :class:`swarmtai.sim.params.SimParams` (robots, sensors, energy; docs/model.md);
 - ``log`` -- rerun recording and progress output.
 
 Presets live in ``experiments.toml`` (see :func:`experiments_path`): each is a table with an
@@ -77,7 +77,7 @@ class RunSection:
 
 @dataclass(frozen=True)
 class SearchSection:
-    """What NEAT selects on (DESIGN.md §5)."""
+    """What NEAT selects on (docs/evolution.md)."""
 
     mode: str = "fitness"
     behaviour: str = "simple"

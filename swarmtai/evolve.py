@@ -1,6 +1,6 @@
 """The evolution loop: the one module that joins NEAT, scoring and the simulator.
 
-One generation g (paper §3.2, §4.2, §6; DESIGN.md §5):
+One generation g (paper §3.2, §4.2, §6; docs/evolution.md):
 
 1. ask NEAT for the population and compile it;
 2. evaluate every genome in ``run.trials`` trials in one batched simulator call, with trial

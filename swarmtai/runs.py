@@ -1,4 +1,4 @@
-"""The run directory (DESIGN.md §7): self-describing, append-only, no pickle.
+"""The run directory (the README): self-describing, append-only, no pickle.
 
 ```
 RUN_DIR/

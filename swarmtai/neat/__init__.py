@@ -3,7 +3,7 @@
 - :mod:`~swarmtai.neat.genome` -- node and connection genes, validation, initial genomes;
 - :mod:`~swarmtai.neat.genome_json` -- the ``swarmtai-genome/1`` file format;
 - :mod:`~swarmtai.neat.phenotype` -- recurrent links, topological order, flat batches;
-- :mod:`~swarmtai.neat.config` -- the parameters (DESIGN.md §5);
+- :mod:`~swarmtai.neat.config` -- the parameters (docs/evolution.md);
 - :mod:`~swarmtai.neat.innovation` -- historical markings;
 - :mod:`~swarmtai.neat.mutation`, :mod:`~swarmtai.neat.crossover` -- the operators;
 - :mod:`~swarmtai.neat.species` -- compatibility distance, speciation, dynamic threshold;

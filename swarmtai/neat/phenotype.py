@@ -1,11 +1,11 @@
 """Compile genomes into phenotypes: flat arrays a kernel (or NumPy) evaluates every step.
 
-Recurrent semantics (DESIGN.md §5): a depth-first search over the enabled links, started from the
-inputs in id order and then from any unvisited node in id order, children in ascending id order,
-marks as *recurrent* every link that closes a cycle (a back edge, self-loops included). Nodes are
-evaluated in the reverse post-order of that search, a topological order of the network without its
-recurrent links. A recurrent link reads its source's value from the previous step (0 at the
-start); every other link reads the value computed in this step.
+Recurrent semantics (docs/evolution.md): a depth-first search over the enabled links, started
+from the inputs in id order and then from any unvisited node in id order, children in ascending
+id order, marks as *recurrent* every link that closes a cycle (a back edge, self-loops
+included). Nodes are evaluated in the reverse post-order of that search, a topological order of
+the network without its recurrent links. A recurrent link reads its source's value from the
+previous step (0 at the start); every other link reads the value computed in this step.
 
 Local node indices: inputs ``0..n-1``, outputs ``n..n+k-1``, hidden nodes after them in id order.
 """
@@ -83,7 +83,7 @@ def recurrent_links(genome: Genome) -> tuple[list[int], set[tuple[int, int]]]:
 
 
 def compile_genome(genome: Genome) -> Phenotype:
-    """Compile one genome (DESIGN.md §5 semantics; see the module docstring)."""
+    """Compile one genome (docs/evolution.md semantics; see the module docstring)."""
     n_in, n_out = genome.n_inputs, genome.n_outputs
     hidden = sorted(n.id for n in genome.nodes if n.kind == "hidden")
     local = {i: i for i in range(n_in + n_out)}

@@ -5,7 +5,7 @@ The novelty of an individual is the mean Euclidean distance to its k = 15 neares
 unbounded; each evaluated individual joins it with probability 0.02 (paper §3.2).
 
 Nearest neighbours come from scikit-learn: a BallTree in low dimensions, brute force from
-``BRUTE_FROM_DIMENSION`` up, where it is measurably faster (STACK_NOTES.md: at 50-100
+``BRUTE_FROM_DIMENSION`` up, where it is measurably faster (docs/performance.md: at 50-100
 dimensions brute force takes 17-23 ms against 125-360 ms for the tree). Both return the same
 distances, so the choice never changes a score.
 """

@@ -1,4 +1,4 @@
-"""Scoring modes: what NEAT selects on (DESIGN.md §5). Task fitness is always computed too.
+"""Scoring modes: what NEAT selects on (docs/evolution.md). Task fitness is always computed too.
 
 | mode          | score |
 |---------------|-------|

@@ -1,6 +1,6 @@
 """The simulator front end.
 
-- :mod:`~swarmtai.sim.params` -- physical parameters (DESIGN.md §2-4);
+- :mod:`~swarmtai.sim.params` -- physical parameters (docs/model.md);
 - :mod:`~swarmtai.sim.layout` -- sensor rings and input slots;
 - :mod:`~swarmtai.sim.result` -- what a simulation returns;
 - :mod:`~swarmtai.sim.backend` -- the one ``ti.init``;

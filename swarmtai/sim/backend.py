@@ -1,7 +1,7 @@
 """The one place that initialises Taichi (``ti.init``).
 
 ``init(arch)`` is idempotent for one architecture; asking for another in the same process is an
-error, because re-initialising Taichi recompiles every kernel (STACK_NOTES.md).
+error, because re-initialising Taichi recompiles every kernel (docs/performance.md).
 """
 
 from __future__ import annotations

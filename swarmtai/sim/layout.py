@@ -2,7 +2,7 @@
 
 Every proximity sensor is a ring of 8 sectors of 45 degrees, sector ``i`` centred on
 ``theta + i * 45deg`` counter-clockwise (sector 0 straight ahead). A sector casts ``n`` rays, one
-through the centre of each of ``n`` equal sub-sectors (DESIGN.md §2).
+through the centre of each of ``n`` equal sub-sectors (docs/model.md).
 """
 
 from __future__ import annotations

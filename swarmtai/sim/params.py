@@ -1,4 +1,4 @@
-"""Physical parameters of the robots, sensors, arena and energy model (DESIGN.md §2-4).
+"""Physical parameters of the robots, sensors, arena and energy model (docs/model.md).
 
 These are *tunable numbers*: the kernel reads them at run time, so changing one never
 recompiles. The structure (robots per arena, number of inputs) lives in the task.
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class SimParams:
-    """Robot, sensor, arena and energy parameters; defaults are the paper's (DESIGN.md §2-4)."""
+    """Robot, sensor, arena and energy parameters; defaults are the paper's (docs/model.md)."""
 
     arena_half: float = 1.5
     """Inner wall faces at +-arena_half metres (3 m x 3 m arena, §3.1)."""
@@ -130,7 +130,7 @@ class SimParams:
 
     @property
     def sectors(self) -> int:
-        """Every proximity sensor is a ring of 8 sectors of 45 degrees (DESIGN.md §2)."""
+        """Every proximity sensor is a ring of 8 sectors of 45 degrees (docs/model.md)."""
         return 8
 
 

@@ -1,4 +1,4 @@
-"""The NumPy reference simulator: the model of DESIGN.md §2-4 written for clarity, not speed.
+"""The NumPy reference simulator: the model of docs/model.md written for clarity, not speed.
 
 It runs one world at a time, one robot at a time, in float64, and returns the same
 :class:`~swarmtai.sim.result.SimResult` as the Taichi kernels. The tests compare the two; the
@@ -68,7 +68,7 @@ def ray_walls(ox: float, oy: float, ux: float, uy: float, half: float) -> float:
 def arc_move(
     x: float, y: float, theta: float, vl: float, vr: float, p: SimParams
 ) -> tuple[float, float, float]:
-    """Differential drive, exact arc integration over one step (DESIGN.md §2).
+    """Differential drive, exact arc integration over one step (docs/model.md).
 
     v = (vl + vr)/2, w = (vr - vl)/L; the robot travels the chord 2 (v/w) sin(w dt / 2) in the
     direction theta + w dt / 2 (a straight line when w = 0). The heading is wrapped to [-pi, pi).
@@ -131,7 +131,7 @@ class _World:
         }
 
     def sense(self, r: int) -> list[float]:
-        """The network inputs of robot r (DESIGN.md §2 sensor table and input order)."""
+        """The network inputs of robot r (docs/model.md sensor table and input order)."""
         p, x, y, th = self.p, self.x[r], self.y[r], self.theta[r]
         rad = p.robot_radius
         # robots farther than 2 r + range cannot be hit by any ray: leave them out
@@ -258,7 +258,7 @@ class _World:
             self.x[r], self.y[r] = qx, qy
 
     def _energy(self, t: int, wheels: npt.NDArray, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
-        """Station ownership, charging, drain and death (§4.1, DESIGN.md §4)."""
+        """Station ownership, charging, drain and death (§4.1, docs/model.md)."""
         p = self.p
         tol_sq, station_sq = p.charge_tolerance**2, p.charge_distance**2
         released = -1

@@ -1,4 +1,4 @@
-"""What one batched simulation returns: everything fitness and behaviours need (DESIGN.md §3-4).
+"""What one batched simulation returns: everything fitness and behaviours need (docs/model.md).
 
 Shapes use G genomes, T trials, R robots, S behaviour samples (steps // sample_every).
 Both simulators (Taichi and the NumPy reference) return this same structure.
@@ -18,7 +18,7 @@ STAT_NAMES = (
     "alive_speed_sum",
     "alive_station_distance_sum",
 )
-"""Per-trial float64 accumulators of the sharing task (DESIGN.md §4), over steps t = 1..T:
+"""Per-trial float64 accumulators of the sharing task (docs/model.md), over steps t = 1..T:
 
 - ``energy_sum``: sum over t and robots of e_{i,t}, dead robots counting 0 (F_s, Eq. 6);
 - ``alive_steps``: A, the number of steps that end with at least one robot alive;
@@ -32,7 +32,7 @@ ENERGY_SUM, ALIVE_STEPS, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_DISTANCE = range(len(S
 
 @dataclass(frozen=True)
 class Trace:
-    """Per-step arrays of a traced simulation (the ``--trace`` file of DESIGN.md §7).
+    """Per-step arrays of a traced simulation (the ``--trace`` file of the README).
 
     Step 0 of ``pose`` and ``energy`` is the start state; entry ``t`` of ``inputs``, ``outputs``
     and ``charging`` belongs to step ``t + 1``. Dead robots neither sense nor think: their inputs

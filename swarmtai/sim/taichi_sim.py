@@ -2,7 +2,7 @@
 
 Buffers are allocated once at capacity and grown geometrically when a larger batch arrives, so a
 new generation of the same task reuses them; the kernel takes arrays as ndarrays and so is never
-recompiled for a new batch or network size (STACK_NOTES.md).
+recompiled for a new batch or network size (docs/performance.md).
 
 Two layouts (``kernels/step.py``): on the CPU one launch runs all steps, parallel over worlds,
 on NumPy arrays the kernel reads in place; on a GPU the robot-parallel layout runs three

@@ -11,7 +11,7 @@ from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
 
 TRIAL_FITNESS_FLOOR = 1e-4
-"""Trial fitness floor of the harmonic mean (DESIGN.md §3)."""
+"""Trial fitness floor of the harmonic mean (docs/model.md)."""
 
 
 class Task(Protocol):

@@ -1,4 +1,4 @@
-"""Random start placements and validation of fixed start poses (paper §3.1, DESIGN.md §2)."""
+"""Random start placements and validation of fixed start poses (paper §3.1, docs/model.md)."""
 
 from __future__ import annotations
 
@@ -84,7 +84,7 @@ def check_poses(poses: npt.NDArray[np.float64], n_robots: int, params: SimParams
 
 
 def load_poses(path: str | Path, n_robots: int, params: SimParams) -> npt.NDArray[np.float64]:
-    """Read a poses file ``{"robots": [[x, y, theta], ...]}`` and check it (DESIGN.md §7)."""
+    """Read a poses file ``{"robots": [[x, y, theta], ...]}`` and check it (the README)."""
     path = Path(path)
     try:
         obj = json.loads(Path(path).read_text(encoding="utf-8"))
