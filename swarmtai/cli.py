@@ -161,12 +161,9 @@ def evolve(
     arch: str,
 ) -> None:
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
-    import shutil
-
-    from swarmtai.config import Config, build_config
-    from swarmtai.evolve import evolve as run_evolution
-    from swarmtai.observers import make_observers
-    from swarmtai.runs import read_checkpoint, read_config_file
+    from swarmtai.config import build_config
+    from swarmtai.resources import check_resources
+    from swarmtai.runs import RunLock, check_out_path, prepare_new_run, validate_resume
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
@@ -186,11 +183,13 @@ def evolve(
         if given:
             raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
         run_dir = resume_dir
-        config = Config.from_dict(read_config_file(run_dir))
-        checkpoint = read_checkpoint(run_dir)
-        if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
-            click.echo(f"{run_dir} is complete ({config.run.generations} generations)")
-            return
+        validate_resume(run_dir)  # a clear error before the lock file is made
+        with RunLock(run_dir):
+            config, checkpoint = validate_resume(run_dir)
+            if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
+                click.echo(f"{run_dir} is complete ({config.run.generations} generations)")
+                return
+            _run_evolution(config, run_dir, arch=arch, resume=True, quiet=quiet)
     else:
         assert preset is not None
         shortcuts = {
@@ -201,27 +200,57 @@ def evolve(
         }
         config = build_config(preset, overrides, shortcuts)
         run_dir = out or Path("runs") / f"{preset}-s{config.run.seed}"
-        if run_dir.exists() and (not run_dir.is_dir() or any(run_dir.iterdir())):
-            if not overwrite:
-                raise SwarmtaiError(
-                    f"{run_dir} exists; continue it with --resume {run_dir} "
-                    "or replace it with --overwrite"
-                )
-            shutil.rmtree(run_dir) if run_dir.is_dir() else run_dir.unlink()
+        check_out_path(run_dir)
+        check_resources(config)
+        from swarmtai.sim import backend
+
+        backend.init(arch)  # a backend that cannot start fails before anything is written
+        prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)  # before any lock file
+        created = not run_dir.exists()
         run_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            with RunLock(run_dir):
+                prepare_new_run(run_dir, overwrite=overwrite)
+                _run_evolution(config, run_dir, arch=arch, resume=False, quiet=quiet)
+        except BaseException:
+            _abandon(run_dir, created)
+            raise
+
+
+def _abandon(run_dir: Path, created: bool) -> None:
+    """After a fresh run failed before finishing generation 0, remove what it wrote (and the
+    folder, if it made it), so the same command can simply be run again."""
+    import shutil
+
+    from swarmtai.runs import CHECKPOINT, LOCK, is_run_dir, only_ours, remove_run_files
+
+    if not run_dir.is_dir() or (run_dir / CHECKPOINT).exists():
+        return
+    if is_run_dir(run_dir) and only_ours(run_dir):
+        remove_run_files(run_dir)
+    if created and not any(p.is_file() and p.name != LOCK for p in run_dir.rglob("*")):
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
+def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet: bool) -> None:
+    """Run or resume with the observers, turning Ctrl-C into a note on how to continue."""
+    from swarmtai.evolve import evolve as run_evolution
+    from swarmtai.observers import make_observers
+    from swarmtai.runs import read_checkpoint
+
     observers = make_observers(config, run_dir, progress=not quiet)
     try:
-        summary = run_evolution(
-            config, run_dir, arch=arch, resume=resume_dir is not None, observers=observers
-        )
+        summary = run_evolution(config, run_dir, arch=arch, resume=resume, observers=observers)
     except KeyboardInterrupt:
         stopped = read_checkpoint(run_dir)
-        done = 0 if stopped is None else stopped["generation"] + 1
-        click.echo(
-            f"\ninterrupted: {run_dir} holds {done} finished generations; "
-            f"continue with: swarmtai evolve --resume {run_dir}",
-            err=True,
-        )
+        if stopped is None:
+            click.echo("\ninterrupted before the first generation finished", err=True)
+        else:
+            click.echo(
+                f"\ninterrupted: {run_dir} holds {stopped['generation'] + 1} finished "
+                f"generations; continue with: swarmtai evolve --resume {run_dir}",
+                err=True,
+            )
         sys.exit(130)
     best = summary.best_so_far
     click.echo(

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import copy
 import os
+import re
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -62,9 +63,13 @@ class RunSection:
             raise SwarmtaiError(
                 f"run.task must be one of {', '.join(TASK_BEHAVIOURS)}, got {self.task!r}"
             )
-        for name in ("generations", "trials", "post_trials"):
-            if getattr(self, name) < 1:
-                raise SwarmtaiError(f"run.{name} must be >= 1, got {getattr(self, name)}")
+        for name, top in (
+            ("generations", 1_000_000),
+            ("trials", 100_000),
+            ("post_trials", 100_000),
+        ):
+            if not 1 <= getattr(self, name) <= top:
+                raise SwarmtaiError(f"run.{name} must be in 1..{top}, got {getattr(self, name)}")
         if self.placements not in PLACEMENTS:
             raise SwarmtaiError(
                 f"run.placements must be one of {', '.join(PLACEMENTS)}, got {self.placements!r}"
@@ -182,6 +187,11 @@ def experiments_path() -> Path:
     return Path(__file__).resolve().parent.parent / "experiments.toml"
 
 
+PRESET_NAME = re.compile(r"[a-z0-9][a-z0-9-]*")
+"""Preset names: lower-case letters, digits and dashes, so a default run directory
+``runs/PRESET-sSEED`` always lies inside ``runs/``."""
+
+
 def load_presets(path: Path | None = None) -> dict[str, dict[str, Any]]:
     """The raw preset tables of experiments.toml."""
     path = path or experiments_path()
@@ -190,9 +200,13 @@ def load_presets(path: Path | None = None) -> dict[str, dict[str, Any]]:
             data = tomllib.load(fh)
     except OSError as exc:
         raise SwarmtaiError(f"cannot read presets file {path}: {exc.strerror}") from exc
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, RecursionError) as exc:
         raise SwarmtaiError(f"{path}: not valid TOML ({exc})") from exc
     for name, table in data.items():
+        if not PRESET_NAME.fullmatch(name):
+            raise SwarmtaiError(
+                f"{path}: preset name {name!r} must be lower-case letters, digits and dashes"
+            )
         if not isinstance(table, dict):
             raise SwarmtaiError(f"{path}: preset '{name}' must be a table")
     return data

@@ -36,19 +36,20 @@ import numpy.typing as npt
 from swarmtai.config import Config
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evaluation import evaluate_phenotypes
-from swarmtai.fileio import write_text_atomic
 from swarmtai.neat.genome import Genome
+from swarmtai.neat.genome_json import load_genome
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.neat.population import Population
 from swarmtai.runs import (
     CHECKPOINT_FORMAT,
-    CONFIG,
     RunWriter,
+    best_path,
     discard_after,
     population_path,
-    read_checkpoint,
     read_npz,
     read_records,
+    validate_resume,
+    write_run_config,
 )
 from swarmtai.search.novelty import Archive
 from swarmtai.search.scoring import NOVELTY_MODES, Scorer
@@ -165,24 +166,50 @@ def trial_poses(
 
 
 def write_config(run_dir: Path, config: Config) -> None:
+    """Write config.toml and the run marker (with the configuration's hash)."""
     import tomli_w
 
     run_dir.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(run_dir / CONFIG, tomli_w.dumps(config.to_dict()))
+    write_run_config(run_dir, tomli_w.dumps(config.to_dict()))
+
+
+def logs_trajectory(config: Config, generation: int) -> bool:
+    """Whether the best genome's trajectory is recorded in this generation."""
+    every = config.log.trajectories_every
+    return bool(every) and (generation % every == 0 or generation == config.run.generations - 1)
+
+
+def best_trajectory(
+    simulator: Any, config: Config, task: Task, generation: int, genome: Genome
+) -> npt.NDArray[np.float32]:
+    """(steps + 1, robots, 3) poses of ``genome`` in the generation's trajectory trial."""
+    start_pose = stream_poses(config, task, generation, TRAJECTORY, 1)
+    traced = simulator.run([compile_genome(genome)], start_pose, trace=True).trace
+    assert traced is not None
+    return traced.pose[0, 0]
 
 
 def _history(
-    run_dir: Path, records: list[dict[str, Any]], names: Sequence[str]
+    run_dir: Path,
+    records: list[dict[str, Any]],
+    names: Sequence[str],
+    trajectory: Any = None,
 ) -> list[GenerationData]:
+    """The finished generations of a resumed run, for the observers. ``trajectory(g,
+    genome)``, when given, re-simulates the trajectories logged before the interruption (the
+    simulation is deterministic, so they are the ones the first invocation logged)."""
     out = []
     for record in records:
-        pop = read_npz(population_path(run_dir, record["generation"]))
+        g = record["generation"]
+        pop = read_npz(population_path(run_dir, g))
+        path = None if trajectory is None else trajectory(g, load_genome(best_path(run_dir, g)))
         out.append(
             GenerationData(
                 record=record,
                 fitness=pop["fitness"],
                 scores=pop["score"],
                 behaviours={n: pop[f"behaviour_{n}"] for n in names},
+                trajectory=path,
             )
         )
     return out
@@ -201,12 +228,16 @@ def evolve(
 
     seed = config.run.seed
     task = get_task(config.run.task, config.run.robots)
-    checkpoint = read_checkpoint(run_dir) if resume else None
+    checkpoint = None
+    if resume:  # everything is checked before anything is discarded
+        stored, checkpoint = validate_resume(run_dir)
+        if stored != config:
+            raise SwarmtaiError(f"{run_dir} holds another configuration than the one given")
+    simulator = TaichiSimulator(task, config.sim, arch=arch)  # a bad --arch fails here
     if not resume:
         write_config(run_dir, config)
     start = 0 if checkpoint is None else int(checkpoint["generation"]) + 1
     discard_after(run_dir, start - 1)
-    simulator = TaichiSimulator(task, config.sim, arch=arch)
     s = config.search
     scorer = Scorer(
         s.mode, s.k, s.archive_probability, s.pmcns_percentile, s.pmcns_smoothing, s.rho, s.knn
@@ -232,18 +263,23 @@ def evolve(
                 stored["behaviours"].shape[1], stored["behaviours"], stored["generation"]
             )
             scorer.archive.truncate(int(checkpoint["archive_size"]))
-    info = RunInfo(
-        config,
-        run_dir,
-        start,
-        _history(run_dir, read_records(run_dir), task.behaviour_names) if observers else [],
-    )
+    wants_trajectories = any(o.wants_trajectories for o in observers)
+
+    def trajectory(g: int, genome: Genome) -> npt.NDArray[np.float32] | None:
+        if not logs_trajectory(config, g):
+            return None
+        return best_trajectory(simulator, config, task, g, genome)
+
+    history = []
+    if observers:
+        rebuild = trajectory if wants_trajectories else None
+        history = _history(run_dir, read_records(run_dir), task.behaviour_names, rebuild)
+    info = RunInfo(config, run_dir, start, history)
     for obs in observers:
         obs.start(info)
     writer = RunWriter(run_dir)
 
     record: dict[str, Any] | None = info.history[-1].record if info.history else None
-    wants_trajectories = any(o.wants_trajectories for o in observers)
     for g in range(start, config.run.generations):
         timer = PhaseTimer()
         seconds, lap = timer.seconds, timer.lap
@@ -266,16 +302,7 @@ def evolve(
         lap("neat")
         evaluations += len(genomes)
         complexity = np.array([genome.complexity for genome in genomes])
-        trajectory = None
-        if (
-            wants_trajectories
-            and config.log.trajectories_every
-            and (g % config.log.trajectories_every == 0 or g == config.run.generations - 1)
-        ):
-            start_pose = stream_poses(config, task, g, TRAJECTORY, 1)
-            traced = simulator.run([phenotypes[best]], start_pose, trace=True).trace
-            assert traced is not None
-            trajectory = traced.pose[0, 0]
+        path = trajectory(g, genomes[best]) if wants_trajectories else None
         record = {
             "generation": g,
             "best_fitness": float(ev.fitness[best]),
@@ -290,7 +317,7 @@ def evolve(
             "evaluations": evaluations,
             "seconds": seconds,
         }
-        data = GenerationData(record, ev.fitness, scores, ev.behaviours, genomes[best], trajectory)
+        data = GenerationData(record, ev.fitness, scores, ev.behaviours, genomes[best], path)
         for obs in observers:
             obs.generation(data)
         lap("logging")

@@ -50,7 +50,7 @@ class RerunObserver:
         self.rr = rr
         self.path = run_dir / RECORDING
         self.rec = rr.RecordingStream("swarmtai", recording_id=f"run-{run_dir.resolve().name}")
-        blueprint = rrb.Blueprint(
+        self.blueprint = rrb.Blueprint(
             rrb.Horizontal(
                 rrb.Vertical(
                     rrb.TimeSeriesView(origin="/fitness", name="Fitness"),
@@ -63,10 +63,12 @@ class RerunObserver:
             ),
             collapse_panels=True,
         )
-        self.rec.save(str(self.path), default_blueprint=blueprint)
 
     def start(self, info: RunInfo) -> None:
+        """Open run.rrd only now, after a resume has been validated, and log the history
+        (trajectories included, re-simulated by the loop)."""
         rr, rec = self.rr, self.rec
+        rec.save(str(self.path), default_blueprint=self.blueprint)
         rec.log("fitness/best", rr.SeriesLines(names="best (population)"), static=True)
         rec.log("fitness/mean", rr.SeriesLines(names="mean (population)"), static=True)
         rec.log("fitness/post", rr.SeriesLines(names="post-evaluated best"), static=True)

@@ -9,7 +9,14 @@ RUN_DIR/
   best/gen-NNNN.json        the generation's highest-fitness genome (genome JSON)
   checkpoint.json           everything needed to resume (written atomically, last)
   run.rrd                   the rerun recording
+  .swarmtai-run             format marker and the hash of config.toml as the run started
+  .swarmtai.lock            advisory lock held by the process running the run
 ```
+
+A directory is a swarmtai run only if it holds ``config.toml`` and the marker. Nothing else is
+ever deleted: :func:`remove_run_files` removes only the files a run writes, and only in a run
+directory; :func:`validate_resume` checks everything a resume needs before anything is
+discarded; :class:`RunLock` keeps two processes off one run.
 
 Files are written in that order each generation, each atomically, the checkpoint last: a run
 killed at any instant resumes from the last checkpoint, and whatever was written for later
@@ -19,11 +26,16 @@ runs produce byte-identical files.
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import hashlib
 import io
 import json
 import os
+import re
 import signal
 import zipfile
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,13 +49,18 @@ from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import genome_to_dict, load_genome
 
 CHECKPOINT_FORMAT = "swarmtai-checkpoint/1"
-CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING = (
+RUN_FORMAT = "swarmtai-run/1"
+CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING, MARKER, LOCK = (
     "config.toml",
     "generations.jsonl",
     "archive.npz",
     "checkpoint.json",
     "run.rrd",
+    ".swarmtai-run",
+    ".swarmtai.lock",
 )
+GENERATION_FILE = re.compile(r"gen-\d{4,}\.(npz|json)")
+"""Names of the per-generation files in ``population/`` and ``best/``."""
 
 
 def npz_bytes(arrays: dict[str, npt.NDArray[Any]]) -> bytes:
@@ -136,8 +153,8 @@ def read_checkpoint(run_dir: Path) -> dict[str, Any] | None:
         return None
     try:
         obj = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise SwarmtaiError(f"corrupt checkpoint {path}: {exc}") from exc
+    except (OSError, ValueError, RecursionError) as exc:
+        raise SwarmtaiError(f"corrupt checkpoint {path}: {type(exc).__name__}") from exc
     if not isinstance(obj, dict) or obj.get("format") != CHECKPOINT_FORMAT:
         raise SwarmtaiError(f"corrupt checkpoint {path}: not a {CHECKPOINT_FORMAT} file")
     for key in (
@@ -160,12 +177,26 @@ def read_records(run_dir: Path) -> list[dict[str, Any]]:
     if not path.exists():
         return []
     records = []
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            records.append(json.loads(line))
-        except json.JSONDecodeError:
+    for line in _record_lines(path):
+        if not isinstance(line, dict):
             break
+        records.append(line)
     return records
+
+
+def _record_lines(path: Path) -> list[Any]:
+    """Every line of generations.jsonl parsed (None where a line is not JSON)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SwarmtaiError(f"cannot read {path}: {type(exc).__name__}") from exc
+    out: list[Any] = []
+    for line in text.splitlines():
+        try:
+            out.append(json.loads(line))
+        except (ValueError, RecursionError):
+            out.append(None)
+    return out
 
 
 def discard_after(run_dir: Path, generation: int) -> None:
@@ -238,7 +269,7 @@ def read_config_file(run_dir: Path) -> dict[str, Any]:
             return tomllib.load(fh)
     except OSError as exc:
         raise SwarmtaiError(f"{run_dir} is not a run directory (no readable {CONFIG})") from exc
-    except tomllib.TOMLDecodeError as exc:
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError, RecursionError) as exc:
         raise SwarmtaiError(f"corrupt {path}: {exc}") from exc
 
 
@@ -252,3 +283,229 @@ def load_run(path: str | Path) -> Run:
     else:
         archive = {"behaviours": np.zeros((0, 0)), "generation": np.zeros(0, np.int64)}
     return Run(run_dir, config, read_records(run_dir), archive)
+
+
+# ---- safety: recognise, lock, validate, remove only what a run wrote -----------------------
+
+
+def config_digest(text: str) -> str:
+    """The hash stored in the marker: SHA-256 of config.toml's text."""
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def write_run_config(run_dir: Path, text: str) -> None:
+    """Write config.toml and the marker that makes ``run_dir`` a recognisable run."""
+    write_text_atomic(run_dir / CONFIG, text)
+    marker = {"format": RUN_FORMAT, "config_sha256": config_digest(text)}
+    write_text_atomic(run_dir / MARKER, json.dumps(marker) + "\n")
+
+
+def _marker(run_dir: Path) -> dict[str, Any] | None:
+    try:
+        obj = json.loads((run_dir / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):
+        return None
+    if not isinstance(obj, dict) or obj.get("format") != RUN_FORMAT:
+        return None
+    return obj
+
+
+def is_run_dir(path: Path) -> bool:
+    """True for a directory swarmtai made: it holds config.toml and a valid marker."""
+    return path.is_dir() and (path / CONFIG).is_file() and _marker(path) is not None
+
+
+def check_out_path(path: Path) -> None:
+    """A run directory must not be /, the home directory, a file, or below a file."""
+    resolved = path.resolve()
+    if resolved == Path(resolved.anchor) or resolved == Path.home().resolve():
+        raise SwarmtaiError(f"--out {path} is {resolved}; give a folder of its own for the run")
+    if path.exists() and not path.is_dir():
+        raise SwarmtaiError(f"--out {path} is a file, not a folder")
+    for parent in resolved.parents:
+        if parent.exists() and not parent.is_dir():
+            raise SwarmtaiError(f"--out {path} lies below {parent}, which is a file")
+
+
+def _owned_files(run_dir: Path) -> list[Path]:
+    """Every file in ``run_dir`` that a run writes (the lock aside)."""
+    files = [run_dir / name for name in (CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING)]
+    files += [p for p in run_dir.glob(".*.tmp") if p.is_file()]
+    for folder in ("population", "best"):
+        if (run_dir / folder).is_dir():
+            files += [
+                p
+                for p in (run_dir / folder).iterdir()
+                if p.is_file() and (GENERATION_FILE.fullmatch(p.name) or p.name.endswith(".tmp"))
+            ]
+    files.append(run_dir / MARKER)
+    return [p for p in files if p.is_file()]
+
+
+def remove_run_files(run_dir: Path) -> None:
+    """Remove the files a run wrote in ``run_dir`` (the marker last), and its ``population/``
+    and ``best/`` folders if that empties them. Anything else stays where it is. Refuses a
+    directory that is not a swarmtai run."""
+    if not is_run_dir(run_dir):
+        raise SwarmtaiError(f"{run_dir} is not a swarmtai run directory; nothing was removed")
+    for path in _owned_files(run_dir):
+        path.unlink()
+    for folder in ("population", "best"):
+        with contextlib.suppress(OSError):  # not empty: the user's files stay
+            (run_dir / folder).rmdir()
+
+
+def only_ours(run_dir: Path) -> bool:
+    """True when ``run_dir`` holds nothing but what a run (or its lock) wrote."""
+    owned = {p.resolve() for p in _owned_files(run_dir)} | {(run_dir / LOCK).resolve()}
+    for path in run_dir.rglob("*"):
+        if path.is_dir():
+            if path.relative_to(run_dir).parts[0] not in ("population", "best"):
+                return False
+        elif path.resolve() not in owned:
+            return False
+    return True
+
+
+def prepare_new_run(run_dir: Path, *, overwrite: bool, dry_run: bool = False) -> None:
+    """Check that a fresh run may be written to ``run_dir``; with ``overwrite`` remove the
+    files of the swarmtai run it holds (not with ``dry_run``, which only checks). Call with the
+    run's lock held unless ``dry_run``."""
+    check_out_path(run_dir)
+    if not run_dir.exists():
+        return
+    others = [p for p in run_dir.iterdir() if p.name != LOCK]
+    if not others:
+        return
+    if not is_run_dir(run_dir):
+        raise SwarmtaiError(
+            f"{run_dir} exists and is not a swarmtai run directory; nothing was touched "
+            "(give another --out)"
+        )
+    if not overwrite:
+        raise SwarmtaiError(
+            f"{run_dir} exists; continue it with --resume {run_dir} or replace it with --overwrite"
+        )
+    if not dry_run:
+        remove_run_files(run_dir)
+
+
+class RunLock:
+    """An advisory ``fcntl`` lock on ``RUN_DIR/.swarmtai.lock``, holding the owner's PID. A
+    second process gets a one-line error naming the holder; the lock goes with the process."""
+
+    def __init__(self, run_dir: Path) -> None:
+        self.path = run_dir / LOCK
+        self.fd: int | None = None
+
+    def __enter__(self) -> RunLock:
+        import fcntl
+
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            holder = os.read(fd, 64).decode("ascii", "replace").strip() or "unknown"
+            os.close(fd)
+            if exc.errno in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                raise SwarmtaiError(
+                    f"{self.path.parent} is in use by process {holder}; wait for it to finish"
+                ) from None
+            raise
+        os.ftruncate(fd, 0)
+        os.write(fd, f"{os.getpid()}\n".encode())
+        self.fd = fd
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.fd is not None:
+            os.close(self.fd)  # closing releases the lock
+            self.fd = None
+
+
+@contextlib.contextmanager
+def locked(run_dir: Path) -> Iterator[None]:
+    """Hold ``run_dir``'s lock for the block."""
+    with RunLock(run_dir):
+        yield
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return (_is_int(value) or isinstance(value, float)) and np.isfinite(float(value))
+
+
+def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
+    """Everything a resume needs, checked before anything is discarded or rewritten: the
+    directory is a run, config.toml is the one it started with (hash), the checkpoint's fields
+    have their types and ranges, generations.jsonl holds generations 0..g in order, and every
+    population, best and archive file the checkpoint needs exists and parses. Returns the
+    configuration and the checkpoint (None: no generation finished yet)."""
+    from swarmtai.config import Config, tomllib
+
+    if not run_dir.exists():
+        raise SwarmtaiError(f"{run_dir} does not exist")
+    if not is_run_dir(run_dir):
+        raise SwarmtaiError(f"{run_dir} is not a swarmtai run directory")
+    marker = _marker(run_dir)
+    assert marker is not None
+    try:
+        text = (run_dir / CONFIG).read_text(encoding="utf-8")
+        data = tomllib.loads(text)
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError) as exc:
+        raise SwarmtaiError(f"corrupt {run_dir / CONFIG}: {type(exc).__name__}") from exc
+    if marker.get("config_sha256") != config_digest(text):
+        raise SwarmtaiError(
+            f"{run_dir / CONFIG} was changed after the run started; a resume must use the "
+            "configuration the run started with (restore the file, or start a new run)"
+        )
+    config = Config.from_dict(data)
+    checkpoint = read_checkpoint(run_dir)
+    if checkpoint is None:
+        return config, None
+    where = f"corrupt checkpoint {run_dir / CHECKPOINT}"
+    g = checkpoint["generation"]
+    total = config.run.generations
+    if not _is_int(g) or not 0 <= g < total:
+        raise SwarmtaiError(f"{where}: generation {g!r} is not in 0..{total - 1}")
+    for key in ("archive_size", "evaluations"):
+        if not _is_int(checkpoint[key]) or checkpoint[key] < 0:
+            raise SwarmtaiError(f"{where}: {key} {checkpoint[key]!r} is not a count")
+    if not _is_number(checkpoint["mc"]):
+        raise SwarmtaiError(f"{where}: mc {checkpoint['mc']!r} is not a number")
+    if checkpoint["best_so_far"] is not None and not _is_number(checkpoint["best_so_far"]):
+        raise SwarmtaiError(f"{where}: best_so_far {checkpoint['best_so_far']!r} is not a number")
+    try:
+        rng = np.random.default_rng()
+        rng.bit_generator.state = checkpoint["scoring_rng"]
+    except (TypeError, ValueError, KeyError, OverflowError) as exc:
+        raise SwarmtaiError(f"{where}: bad generator state") from exc
+    from swarmtai.neat.population import Population
+
+    try:
+        population = Population.from_dict(checkpoint["population"])
+    except (RecursionError, OverflowError, AttributeError) as exc:
+        raise SwarmtaiError(f"{where}: bad NEAT state ({type(exc).__name__})") from exc
+    if population.generation != g + 1:
+        raise SwarmtaiError(f"{where}: NEAT state is at generation {population.generation}")
+    lines = _record_lines(run_dir / GENERATIONS) if (run_dir / GENERATIONS).exists() else []
+    head = lines[: g + 1]
+    if len(head) < g + 1 or any(
+        not isinstance(r, dict) or r.get("generation") != i for i, r in enumerate(head)
+    ):
+        raise SwarmtaiError(
+            f"{run_dir / GENERATIONS} does not hold generations 0..{g} in order; "
+            "the run's history is damaged, so it is not resumed"
+        )
+    for i in range(g + 1):
+        read_npz(population_path(run_dir, i))
+        load_genome(best_path(run_dir, i))
+    if checkpoint["archive_size"] > 0:
+        stored = read_npz(run_dir / ARCHIVE)
+        rows = stored.get("behaviours", np.zeros((0, 0))).shape[0]
+        if rows < checkpoint["archive_size"] or "generation" not in stored:
+            raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
+    return config, checkpoint

@@ -47,11 +47,18 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def status(run_dir: Path, generations: int) -> str:
-    """``done`` (complete), ``resume`` (has a checkpoint) or ``new``."""
-    from swarmtai.runs import read_checkpoint
+    """``done`` (complete), ``resume`` (has a checkpoint) or ``new``. A directory that exists,
+    is not empty and is not a swarmtai run is an error: the sweep never touches it."""
+    from swarmtai.runs import LOCK, check_out_path, is_run_dir, read_checkpoint
 
-    if not (run_dir / "config.toml").exists():
+    check_out_path(run_dir)
+    if not run_dir.exists() or not [p for p in run_dir.iterdir() if p.name != LOCK]:
         return "new"
+    if not is_run_dir(run_dir):
+        raise SwarmtaiError(
+            f"{run_dir} exists and is not a swarmtai run directory; the sweep touches nothing "
+            "(move it away or use another --out)"
+        )
     checkpoint = read_checkpoint(run_dir)
     if checkpoint is None:
         return "new"
@@ -63,12 +70,16 @@ def plan(spec: RunSpec, config: Any) -> str:
     holds another configuration (anything but a longer budget) is an error."""
     import dataclasses
 
-    from swarmtai.config import Config
-    from swarmtai.runs import read_config_file
+    from swarmtai.resources import check_resources
+    from swarmtai.runs import RunLock, validate_resume
 
+    check_resources(config)
     state = status(spec.run_dir, config.run.generations)
+    if spec.run_dir.is_dir():
+        with RunLock(spec.run_dir):  # only to learn that no other process holds it
+            pass
     if state != "new":
-        stored = Config.from_dict(read_config_file(spec.run_dir))
+        stored, _ = validate_resume(spec.run_dir)
         budget = dataclasses.replace(stored.run, generations=config.run.generations)
         if dataclasses.replace(stored, run=budget) != config:
             raise SwarmtaiError(
@@ -80,25 +91,23 @@ def plan(spec: RunSpec, config: Any) -> str:
 
 def run_one(config_data: dict[str, Any], run_dir: str, state: str, arch: str) -> dict[str, Any]:
     """Run, resume or skip one run (inside a Ray worker); return its summary row."""
-    import shutil
-
     from swarmtai.config import Config
     from swarmtai.evolve import evolve, write_config
     from swarmtai.observers import make_observers
-    from swarmtai.runs import read_records
+    from swarmtai.runs import RunLock, is_run_dir, read_records, remove_run_files
 
     config = Config.from_dict(config_data)
     path = Path(run_dir)
     started = time.perf_counter()
-    if state == "new":
-        if path.exists():
-            shutil.rmtree(path)  # a run that never finished a generation holds nothing
-        path.mkdir(parents=True)
-    elif state == "resume":
-        write_config(path, config)  # the same configuration, possibly a longer budget
-    if state != "done":
-        observers = make_observers(config, path, progress=False)
-        evolve(config, path, arch=arch, resume=state == "resume", observers=observers)
+    path.mkdir(parents=True, exist_ok=True)
+    with RunLock(path):
+        if state == "new" and is_run_dir(path):
+            remove_run_files(path)  # a run that never finished a generation: only its files
+        elif state == "resume":
+            write_config(path, config)  # the same configuration, possibly a longer budget
+        if state != "done":
+            observers = make_observers(config, path, progress=False)
+            evolve(config, path, arch=arch, resume=state == "resume", observers=observers)
     records = read_records(path)
     return {
         "preset": config.preset,

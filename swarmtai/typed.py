@@ -1,18 +1,23 @@
 """Typed, frozen configuration sections built from plain mappings (TOML, JSON, overrides).
 
 One loader for every section: unknown keys and wrong types are errors that name the key;
-ranges are checked by each dataclass's ``__post_init__``.
+every number must be finite and at most :data:`MAX_MAGNITUDE` in size; each dataclass's
+``__post_init__`` checks its own, tighter ranges.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
 from swarmtai.errors import SwarmtaiError
 
 T = TypeVar("T")
+
+MAX_MAGNITUDE = 1e9
+"""No configuration number is larger than this (nor infinite, nor NaN)."""
 
 
 def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> T:
@@ -32,6 +37,12 @@ def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> 
         if isinstance(value, bool) != (expected is bool) or not isinstance(value, expected):
             raise SwarmtaiError(
                 f"{section}.{key} must be {expected.__name__}, got {type(value).__name__} {value!r}"
+            )
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if number and not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE):
+            raise SwarmtaiError(
+                f"{section}.{key} must be a finite number of size at most "
+                f"{MAX_MAGNITUDE:g}, got {value!r}"
             )
         converted[key] = value
     try:

@@ -106,7 +106,7 @@ def test_parse_override() -> None:
         ("sharing-ns", ["search.rho=1.5"], r"search.rho must lie in \[0, 1\]"),
         ("sharing-ns", ["search.mode=greedy"], "search.mode must be one of"),
         ("sharing-ns", ["search.behaviour=cl"], "search.behaviour must be one of simple, extra"),
-        ("sharing-ns", ["run.trials=0"], "run.trials must be >= 1"),
+        ("sharing-ns", ["run.trials=0"], "run.trials must be in 1..100000"),
         ("sharing-ns", ["sim.dt=-0.1"], "sim.dt must be positive"),
         ("sharing-ns", ["neat.add_node_rate=3"], "neat.add_node_rate is out of range"),
         ("sharing-ns", ["population=3"], "must look like section.key=value"),

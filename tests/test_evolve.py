@@ -35,10 +35,11 @@ def swarmtai(
 
 
 def contents(run_dir: Path, *, skip_recording: bool = True) -> dict[str, bytes]:
-    """Every file of a run, generations.jsonl without its timings, run.rrd left out."""
+    """Every file of a run, generations.jsonl without its timings, run.rrd left out (and the
+    lock file, which holds the PID of the last process that ran it)."""
     out = {}
     for path in sorted(run_dir.rglob("*")):
-        if not path.is_file() or (skip_recording and path.name == "run.rrd"):
+        if not path.is_file() or (skip_recording and path.name in ("run.rrd", ".swarmtai.lock")):
             continue
         data = path.read_bytes()
         if path.name == "generations.jsonl":
@@ -63,6 +64,7 @@ def reference_run(tmp_path_factory) -> Path:
 def test_run_directory_is_complete(reference_run: Path) -> None:
     names = set(contents(reference_run, skip_recording=False))
     expected = {"config.toml", "generations.jsonl", "archive.npz", "checkpoint.json", "run.rrd"}
+    expected |= {".swarmtai-run", ".swarmtai.lock"}  # the run marker and the lock file
     expected |= {f"population/gen-{g:04d}.npz" for g in range(4)}
     expected |= {f"best/gen-{g:04d}.json" for g in range(4)}
     assert names == expected
@@ -254,8 +256,12 @@ def test_corrupt_checkpoint_is_an_error_and_destroys_nothing(
     }[damage]
     ckpt.write_text(broken)
     # resuming needs a run that is not complete yet
-    config = (copy / "config.toml").read_text().replace("generations = 4", "generations = 6")
-    (copy / "config.toml").write_text(config)
+    # (as a sweep extends a budget: config and marker together)
+    from swarmtai.runs import write_run_config
+
+    write_run_config(
+        copy, (copy / "config.toml").read_text().replace("generations = 4", "generations = 6")
+    )
     before = _digest(copy)
     done = swarmtai("evolve", "--resume", str(copy), "--quiet")
     assert done.returncode == 2

@@ -26,7 +26,7 @@ def digests(folder: Path) -> dict[str, str]:
     return {
         str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
         for p in sorted(folder.rglob("*"))
-        if p.is_file() and p.name != "run.rrd"
+        if p.is_file() and p.name not in ("run.rrd", ".swarmtai.lock")  # the lock holds a PID
     }
 
 
@@ -70,6 +70,7 @@ def test_sweep_restart_and_extension(tmp_path: Path) -> None:
         if "generations.jsonl" not in k
         and "checkpoint" not in k
         and "config" not in k
+        and ".swarmtai-run" not in k  # the marker holds the config's hash
         and "archive" not in k
     )
     different = sweep(out, "--generations", "3", "--set", "neat.add_node_rate=0.5")

@@ -107,7 +107,7 @@ class NeatConfig:
 
     def __post_init__(self) -> None:
         checks = {
-            "population": self.population >= 2,
+            "population": 2 <= self.population <= 100_000,
             "crossover_fraction": 0.0 <= self.crossover_fraction <= 1.0,
             "weight_mutation_rate": 0.0 <= self.weight_mutation_rate <= 1.0,
             "weight_mutation_power": self.weight_mutation_power >= 0.0,

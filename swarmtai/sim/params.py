@@ -6,8 +6,19 @@ recompiles. The structure (robots per arena, number of inputs) lives in the task
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+
+LIMITS = {
+    "steps": 1_000_000,
+    "sample_every": 1_000_000,
+    "obstacle_rays": 64,
+    "robot_rays": 64,
+    "station_rays": 64,
+    "sensor_period": 1_000_000,
+}
+"""Upper bounds of the integer parameters (the floats are bounded by being finite)."""
 
 
 @dataclass(frozen=True)
@@ -108,6 +119,13 @@ class SimParams:
             "wall_margin",
             "min_separation",
         ]
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, float) and not math.isfinite(value):
+                raise SwarmtaiError(f"sim.{field.name} must be finite, got {value!r}")
+        for name, top in LIMITS.items():
+            if getattr(self, name) > top:
+                raise SwarmtaiError(f"sim.{name} must be at most {top}, got {getattr(self, name)}")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise SwarmtaiError(f"sim.{name} must be positive, got {getattr(self, name)!r}")
