@@ -33,8 +33,14 @@ def cli() -> None:
 @cli.command()
 @click.argument("genome_path", metavar="GENOME.json", type=click.Path(path_type=Path))
 @click.option("--task", "task_name", required=True, help="aggregation or sharing.")
-@click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the placements.")
+@click.option("--trials", type=click.IntRange(min=1, max=100_000), default=10, show_default=True)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of the placements.",
+)
 @click.option(
     "--poses",
     "poses_path",
@@ -47,7 +53,9 @@ def cli() -> None:
     type=click.Path(path_type=Path),
     help="Write per-step arrays (pose, energy, inputs, outputs, charging) to this .npz.",
 )
-@click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default 2500).")
+@click.option(
+    "--steps", type=click.IntRange(min=1, max=1_000_000), help="Steps per trial (default 2500)."
+)
 @click.option(
     "--robots",
     type=click.IntRange(min=2, max=1000),
@@ -72,6 +80,7 @@ def evaluate(
 
     from swarmtai.evaluation import evaluate as run_evaluation
     from swarmtai.neat.genome_json import load_genome
+    from swarmtai.resources import check_batch
     from swarmtai.sim.params import SimParams
     from swarmtai.sim.taichi_sim import TaichiSimulator
     from swarmtai.tasks import check_genome, get_task
@@ -80,7 +89,17 @@ def evaluate(
     task = get_task(task_name, robots)
     genome = load_genome(genome_path)
     check_genome(task, genome, genome_path)
+    if trace_path is not None:
+        _check_output_file(trace_path, "--trace")
     params = SimParams() if steps is None else dataclasses.replace(SimParams(), steps=steps)
+    check_batch(
+        trials,
+        task.n_robots,
+        params.steps,
+        nodes=len(genome.nodes),
+        inputs=task.n_inputs,
+        trace=trace_path is not None,
+    )
     if poses_path is not None:
         start = load_poses(poses_path, task.n_robots, params)
         poses = np.repeat(start[None], trials, axis=0)
@@ -102,7 +121,10 @@ def evaluate(
     if trace_path is not None:
         _write_trace(trace_path, ev.result.trace)
     if as_json:
-        click.echo(json.dumps(report))
+        try:
+            click.echo(json.dumps(report, allow_nan=False))
+        except ValueError:
+            raise SwarmtaiError("the evaluation produced a non-finite number") from None
         return
     click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {trials} trials")
     click.echo("trial fitness: " + " ".join(f"{f:.4f}" for f in report["trial_fitness"]))
@@ -112,6 +134,14 @@ def evaluate(
         shown = " ".join(f"{v:.3f}" for v in values[:6]) + (" ..." if len(values) > 6 else "")
         click.echo(f"b_{name} ({len(values)}): {shown}")
     click.echo(f"complexity: {genome.complexity}")
+
+
+def _check_output_file(path: Path, option: str) -> None:
+    """An output file's path must not be a folder, and its folder must exist."""
+    if path.is_dir():
+        raise SwarmtaiError(f"{option} {path} is a folder; give a file name")
+    if not path.parent.is_dir():
+        raise SwarmtaiError(f"{option} {path}: the folder {path.parent} does not exist")
 
 
 def _write_trace(path: Path, trace: Any) -> None:
@@ -273,8 +303,14 @@ def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet
     help="Replay the genome with the highest post-evaluated fitness (default).",
 )
 @click.option("--task", "task_name", help="aggregation or sharing (for a genome file).")
-@click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the placements.")
+@click.option("--trials", type=click.IntRange(min=1, max=10_000), default=1, show_default=True)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of the placements.",
+)
 @click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default: the run's).")
 @click.option(
     "--rrd", "rrd_path", required=True, type=click.Path(path_type=Path), help="Output recording."
@@ -304,6 +340,9 @@ def replay(
 
     if generation is not None and use_best:
         raise SwarmtaiError("give --generation G or --best, not both")
+    if not target.exists():
+        raise SwarmtaiError(f"{target} does not exist")
+    _check_output_file(rrd_path, "--rrd")
     if target.is_dir():
         run = load_run(target)
         if not run.records:
@@ -311,7 +350,7 @@ def replay(
         config = Config.from_dict(run.config)
         if task_name is not None and task_name != config.run.task:
             raise SwarmtaiError(f"{target} is a {config.run.task} run, not {task_name}")
-        task, params = get_task(config.run.task), config.sim
+        task, params = get_task(config.run.task, config.run.robots), config.sim
         if generation is None:
             generation = int(np.argmax(run.column("post_fitness")))
         genome = run.best_genome(generation)
@@ -346,6 +385,8 @@ def report(runs_dir: Path, out_dir: Path) -> None:
     """Figures (PNG) and tables (Markdown, CSV) of every run under RUNS_DIR, grouped by method."""
     from swarmtai.analysis.report import write_report
 
+    if out_dir.exists() and not out_dir.is_dir():
+        raise SwarmtaiError(f"--out {out_dir} is a file, not a folder")
     written = write_report(runs_dir, out_dir)
     click.echo(f"wrote {len(written)} files to {out_dir} (see {out_dir / 'report.md'})")
 
@@ -476,7 +517,9 @@ def bench_scaling_command(steps: int, as_json: bool, arch: str) -> None:
 @click.option("--runs", type=click.IntRange(min=1), default=20, show_default=True)
 @click.option("--generations", type=click.IntRange(min=1), default=150, show_default=True)
 @click.option("--population", type=click.IntRange(min=2), default=150, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True, help="Run r uses seed + r.")
+@click.option(
+    "--seed", type=click.IntRange(min=0), default=0, show_default=True, help="Run r uses seed + r."
+)
 @click.option(
     "--swarm-defaults",
     is_flag=True,
@@ -566,6 +609,16 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(2)
     except SwarmtaiError as exc:
         click.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+    except OSError as exc:  # a path the user gave: unwritable, full disk, not a folder, ...
+        where = f" ({exc.filename})" if exc.filename else ""
+        click.echo(f"error: {exc.strerror or exc}{where}", err=True)
+        sys.exit(2)
+    except MemoryError:
+        click.echo("error: out of memory; use a smaller batch", err=True)
+        sys.exit(2)
+    except RecursionError:
+        click.echo("error: an input file is nested too deeply", err=True)
         sys.exit(2)
 
 

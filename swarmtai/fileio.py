@@ -2,18 +2,54 @@
 
 from __future__ import annotations
 
+import functools
 import os
+import stat
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
+from swarmtai.errors import SwarmtaiError
+
+MAX_INPUT_BYTES = 256 * 2**20
+"""Input files (genomes, poses) larger than this are refused rather than read."""
+
+
+@functools.lru_cache(maxsize=1)
+def _umask() -> int:
+    """The process's umask (read once: os.umask can only be read by setting it)."""
+    current = os.umask(0o022)
+    os.umask(current)
+    return current
+
+
+def read_input_text(path: Path, what: str, error: type[SwarmtaiError] = SwarmtaiError) -> str:
+    """The UTF-8 text of a user's input file; anything else (missing, a folder, a pipe or
+    device, too large, undecodable) is ``error`` with one line naming the file."""
+    try:
+        info = path.stat()
+    except OSError as exc:
+        raise error(f"cannot read {what} {path}: {exc.strerror}") from exc
+    if not stat.S_ISREG(info.st_mode):
+        raise error(f"{what} {path} is not a regular file")
+    if info.st_size > MAX_INPUT_BYTES:
+        raise error(f"{what} {path} is larger than {MAX_INPUT_BYTES // 2**20} MiB")
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise error(f"cannot read {what} {path}: {exc.strerror}") from exc
+    except UnicodeDecodeError:
+        raise error(f"{what} {path} is not UTF-8 text") from None
+
 
 def write_atomic(path: Path, write: Callable[[IO[bytes]], None]) -> None:
-    """Call ``write`` on a temporary file beside ``path``, fsync it and rename it over ``path``."""
+    """Call ``write`` on a temporary file beside ``path``, fsync it and rename it over ``path``.
+    The file gets the permissions a plain ``open`` would give it (0666 less the umask)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()

@@ -9,6 +9,9 @@ runs locally by default, or on a cluster when an address is given. Ray is an opt
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -148,10 +151,19 @@ def sweep(
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
     threads = max(1, int(cpus_per_run))
     env = {"TI_CPU_MAX_NUM_THREADS": str(threads), "ENABLE_TAICHI_HEADER_PRINT": "0"}
-    if address is None:
-        ray.init(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
-    else:
-        ray.init(address=address, log_to_driver=False, runtime_env={"env_vars": env})
+    neutral = tempfile.mkdtemp(prefix="swarmtai-ray-")
+    here = os.getcwd()
+    # Ray's local workers start in the folder current at ray.init and put it first on
+    # sys.path: started from a clone of the repository, its ./swarmtai would shadow the
+    # installed package. An empty folder of our own keeps them on the installed one.
+    os.chdir(neutral)
+    try:
+        if address is None:
+            ray.init(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
+        else:
+            ray.init(address=address, log_to_driver=False, runtime_env={"env_vars": env})
+    finally:
+        os.chdir(here)
     try:
         task = ray.remote(num_cpus=cpus_per_run, num_gpus=gpus_per_run, max_retries=2)(run_one)
         futures = [
@@ -165,6 +177,7 @@ def sweep(
             raise SwarmtaiError(f"a run of the sweep failed: {last}") from exc
     finally:
         ray.shutdown()
+        shutil.rmtree(neutral, ignore_errors=True)
     return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from swarmtai.errors import GenomeError
-from swarmtai.fileio import write_text_atomic
+from swarmtai.fileio import read_input_text, write_text_atomic
 from swarmtai.neat.genome import ConnectionGene, Genome, NodeGene, make_genome
 
 FORMAT = "swarmtai-genome/2"
@@ -57,6 +57,10 @@ def genome_to_dict(genome: Genome) -> dict[str, Any]:
     }
 
 
+MAX_ID = 2**31 - 1
+"""Node ids, innovation numbers and node counts fit the kernels' int32 indices."""
+
+
 def _field(obj: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
     if key not in obj:
         raise GenomeError(f"{where}: missing field '{key}'")
@@ -64,6 +68,13 @@ def _field(obj: dict[str, Any], key: str, kind: type | tuple[type, ...], where: 
     # bool is an int in Python: reject it where a number is expected, and vice versa.
     if isinstance(value, bool) != (kind is bool) or not isinstance(value, kind):
         raise GenomeError(f"{where}: field '{key}' has the wrong type ({type(value).__name__})")
+    if kind is int and not 0 <= value <= MAX_ID:
+        raise GenomeError(f"{where}: field '{key}' must lie in 0..{MAX_ID}")
+    if isinstance(value, int) and kind is not int and not isinstance(value, bool):
+        try:
+            return float(value)
+        except OverflowError:
+            raise GenomeError(f"{where}: field '{key}' is too large") from None
     return value
 
 
@@ -124,14 +135,13 @@ def genome_from_dict(obj: Any) -> Genome:
 def load_genome(path: str | os.PathLike[str]) -> Genome:
     """Read a genome file; any problem (missing file, bad JSON, invalid genome) is a GenomeError."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise GenomeError(f"cannot read genome file {path}: {exc.strerror}") from exc
+    text = read_input_text(path, "genome file", GenomeError)
     try:
         obj = json.loads(text, parse_constant=_reject_constant)
     except (json.JSONDecodeError, ValueError) as exc:
         raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
+    except RecursionError:
+        raise GenomeError(f"{path}: JSON nested too deeply") from None
     try:
         return genome_from_dict(obj)
     except GenomeError as exc:

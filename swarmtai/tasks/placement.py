@@ -10,9 +10,12 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.errors import PosesError
+from swarmtai.fileio import read_input_text
 from swarmtai.sim.params import SimParams
 
 MAX_ATTEMPTS = 10_000
+MAX_ANGLE = 1000.0
+"""Headings beyond this (rad) are refused: float32 sines of huge angles are meaningless."""
 
 
 def separation(params: SimParams, n_robots: int) -> float:
@@ -72,6 +75,8 @@ def check_poses(poses: npt.NDArray[np.float64], n_robots: int, params: SimParams
         raise PosesError(f"the task has {n_robots} robots but the poses give {poses.shape[0]}")
     if not np.all(np.isfinite(poses)):
         raise PosesError("poses contain a non-finite number")
+    if np.any(np.abs(poses[:, 2]) > MAX_ANGLE):
+        raise PosesError(f"headings must lie within +-{MAX_ANGLE:g} rad")
     limit = params.arena_half - params.robot_radius
     outside = np.nonzero(np.any(np.abs(poses[:, :2]) > limit, axis=1))[0]
     if outside.size:
@@ -86,12 +91,13 @@ def check_poses(poses: npt.NDArray[np.float64], n_robots: int, params: SimParams
 def load_poses(path: str | Path, n_robots: int, params: SimParams) -> npt.NDArray[np.float64]:
     """Read a poses file ``{"robots": [[x, y, theta], ...]}`` and check it (the README)."""
     path = Path(path)
+    text = read_input_text(path, "poses file", PosesError)
     try:
-        obj = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise PosesError(f"cannot read poses file {path}: {exc.strerror}") from exc
+        obj = json.loads(text)
     except json.JSONDecodeError as exc:
         raise PosesError(f"{path}: not valid JSON ({exc})") from exc
+    except (ValueError, RecursionError):
+        raise PosesError(f"{path}: not valid JSON (too deep or too large)") from None
     if not isinstance(obj, dict) or set(obj) != {"robots"} or not isinstance(obj["robots"], list):
         raise PosesError(f'{path}: expected {{"robots": [[x, y, theta], ...]}}')
     rows = obj["robots"]
@@ -102,7 +108,10 @@ def load_poses(path: str | Path, n_robots: int, params: SimParams) -> npt.NDArra
         for row in rows
     ):
         raise PosesError(f"{path}: every robot must be [x, y, theta] with three numbers")
-    poses = np.array(rows, np.float64).reshape(-1, 3)
+    try:
+        poses = np.array(rows, np.float64).reshape(-1, 3)
+    except OverflowError:
+        raise PosesError(f"{path}: a number is too large") from None
     try:
         check_poses(poses, n_robots, params)
     except PosesError as exc:
