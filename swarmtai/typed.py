@@ -8,7 +8,6 @@ every number must be finite and at most :data:`MAX_MAGNITUDE` in size; each data
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
@@ -32,17 +31,19 @@ def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> 
             raise SwarmtaiError(f"unknown key {section}.{key}")
         default = getattr(defaults, key)
         expected = type(default)
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        # checked before any int -> float conversion, which overflows for huge integers
+        if number and not (abs(value) <= MAX_MAGNITUDE):  # also false for NaN
+            shown = value if abs(value) < 10**30 or isinstance(value, float) else "a huge integer"
+            raise SwarmtaiError(
+                f"{section}.{key} must be a finite number of size at most "
+                f"{MAX_MAGNITUDE:g}, got {shown}"
+            )
         if expected is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if isinstance(value, bool) != (expected is bool) or not isinstance(value, expected):
             raise SwarmtaiError(
                 f"{section}.{key} must be {expected.__name__}, got {type(value).__name__} {value!r}"
-            )
-        number = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if number and not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE):
-            raise SwarmtaiError(
-                f"{section}.{key} must be a finite number of size at most "
-                f"{MAX_MAGNITUDE:g}, got {value!r}"
             )
         converted[key] = value
     try:
