@@ -193,7 +193,14 @@ def evolve(
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
     from swarmtai.config import build_config
     from swarmtai.resources import check_resources
-    from swarmtai.runs import RunLock, check_out_path, prepare_new_run, validate_resume
+    from swarmtai.runs import (
+        RunLock,
+        abandon_new_run,
+        check_out_path,
+        prepare_new_run,
+        require_run_dir,
+        validate_resume,
+    )
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
@@ -213,7 +220,7 @@ def evolve(
         if given:
             raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
         run_dir = resume_dir
-        validate_resume(run_dir)  # a clear error before the lock file is made
+        require_run_dir(run_dir)  # a clear error before a lock file is made
         with RunLock(run_dir):
             config, checkpoint = validate_resume(run_dir)
             if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
@@ -243,23 +250,8 @@ def evolve(
                 prepare_new_run(run_dir, overwrite=overwrite)
                 _run_evolution(config, run_dir, arch=arch, resume=False, quiet=quiet)
         except BaseException:
-            _abandon(run_dir, created)
+            abandon_new_run(run_dir, created=created)
             raise
-
-
-def _abandon(run_dir: Path, created: bool) -> None:
-    """After a fresh run failed before finishing generation 0, remove what it wrote (and the
-    folder, if it made it), so the same command can simply be run again."""
-    import shutil
-
-    from swarmtai.runs import CHECKPOINT, LOCK, is_run_dir, only_ours, remove_run_files
-
-    if not run_dir.is_dir() or (run_dir / CHECKPOINT).exists():
-        return
-    if is_run_dir(run_dir) and only_ours(run_dir):
-        remove_run_files(run_dir)
-    if created and not any(p.is_file() and p.name != LOCK for p in run_dir.rglob("*")):
-        shutil.rmtree(run_dir, ignore_errors=True)
 
 
 def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet: bool) -> None:

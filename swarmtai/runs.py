@@ -315,6 +315,28 @@ def is_run_dir(path: Path) -> bool:
     return path.is_dir() and (path / CONFIG).is_file() and _marker(path) is not None
 
 
+def require_run_dir(path: Path) -> None:
+    """Raise a one-line error unless ``path`` is a swarmtai run directory."""
+    if not path.exists():
+        raise SwarmtaiError(f"{path} does not exist")
+    if not is_run_dir(path):
+        raise SwarmtaiError(f"{path} is not a swarmtai run directory")
+
+
+def abandon_new_run(run_dir: Path, *, created: bool) -> None:
+    """After a fresh run failed before finishing generation 0, remove what it wrote (and the
+    folder, if the run made it and nothing else is in it), so the same command can simply be
+    run again. A run that finished a generation is kept: it can be resumed."""
+    import shutil
+
+    if not run_dir.is_dir() or (run_dir / CHECKPOINT).exists():
+        return
+    if is_run_dir(run_dir) and only_ours(run_dir):
+        remove_run_files(run_dir)
+    if created and not any(p.is_file() and p.name != LOCK for p in run_dir.rglob("*")):
+        shutil.rmtree(run_dir, ignore_errors=True)
+
+
 def check_out_path(path: Path) -> None:
     """A run directory must not be /, the home directory, a file, or below a file."""
     resolved = path.resolve()
@@ -446,10 +468,7 @@ def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
     configuration and the checkpoint (None: no generation finished yet)."""
     from swarmtai.config import Config, tomllib
 
-    if not run_dir.exists():
-        raise SwarmtaiError(f"{run_dir} does not exist")
-    if not is_run_dir(run_dir):
-        raise SwarmtaiError(f"{run_dir} is not a swarmtai run directory")
+    require_run_dir(run_dir)
     marker = _marker(run_dir)
     assert marker is not None
     try:
