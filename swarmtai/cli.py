@@ -245,12 +245,15 @@ def evolve(
         prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)  # before any lock file
         created = not run_dir.exists()
         run_dir.mkdir(parents=True, exist_ok=True)
+        acquired = False
         try:
             with RunLock(run_dir):
+                acquired = True  # only a run that holds the lock may clean up after itself
                 prepare_new_run(run_dir, overwrite=overwrite)
                 _run_evolution(config, run_dir, arch=arch, resume=False, quiet=quiet)
         except BaseException:
-            abandon_new_run(run_dir, created=created)
+            if acquired:
+                abandon_new_run(run_dir, created=created)
             raise
 
 

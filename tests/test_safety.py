@@ -418,3 +418,31 @@ def test_marker_and_config_travel_together(run_copy: Path) -> None:
     assert done.returncode == 0, done.stderr
     (run_copy / ".swarmtai-run").unlink()
     refused(swarmtai("evolve", "--resume", str(run_copy), "--quiet"), "not a swarmtai run")
+
+
+def test_overwrite_of_a_run_in_use_touches_nothing(run_copy: Path) -> None:
+    """--overwrite of a run another process holds is refused, and that run's files stay, even
+    when it has not finished a generation yet (no checkpoint)."""
+    (run_copy / "checkpoint.json").unlink()
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import time; from pathlib import Path; from swarmtai.runs import RunLock\n"
+            f"with RunLock(Path({str(run_copy)!r})):\n"
+            "    print('locked', flush=True); time.sleep(60)",
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "locked"  # type: ignore[union-attr]
+        before = tree(run_copy)
+        done = swarmtai(
+            "evolve", "--preset", "smoke-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
+        )
+        refused(done, "is in use by process")
+        assert tree(run_copy) == before
+    finally:
+        holder.kill()
+        holder.wait()
