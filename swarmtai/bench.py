@@ -165,7 +165,7 @@ def bench_scaling(
         params = SimParams()
         genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(100)]
         poses = random_poses(2, n, params, rng, avoid_station=True)
-        row = {"robots": n}
+        row: dict[str, float] = {"robots": n}
         for case, (members, case_params) in cases(genomes, params).items():
             batch = flatten([compile_genome(g) for g in members])
             row[f"{case}_robot_steps_per_s"] = _rate(

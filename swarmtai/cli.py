@@ -198,7 +198,6 @@ def evolve(
         abandon_new_run,
         check_out_path,
         prepare_new_run,
-        require_run_dir,
         validate_resume,
     )
 
@@ -220,7 +219,7 @@ def evolve(
         if given:
             raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
         run_dir = resume_dir
-        require_run_dir(run_dir)  # a clear error before a lock file is made
+        validate_resume(run_dir)  # a damaged run is refused before even its lock file changes
         with RunLock(run_dir):
             config, checkpoint = validate_resume(run_dir)
             if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:

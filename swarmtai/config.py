@@ -157,7 +157,7 @@ class Config:
         unknown = sorted(set(obj) - {*SECTIONS, "preset", "description"})
         if unknown:
             raise SwarmtaiError(f"unknown section [{unknown[0]}]")
-        sections = {
+        sections: dict[str, Any] = {
             name: section_from_dict(kind, obj.get(name, {}), name)
             for name, kind in SECTIONS.items()
         }

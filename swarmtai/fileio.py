@@ -43,7 +43,7 @@ def read_input_text(path: Path, what: str, error: type[SwarmtaiError] = Swarmtai
         raise error(f"{what} {path} is not UTF-8 text") from None
 
 
-def write_atomic(path: Path, write: Callable[[IO[bytes]], None]) -> None:
+def write_atomic(path: Path, write: Callable[[IO[bytes]], object]) -> None:
     """Call ``write`` on a temporary file beside ``path``, fsync it and rename it over ``path``.
     The file gets the permissions a plain ``open`` would give it (0666 less the umask)."""
     path.parent.mkdir(parents=True, exist_ok=True)

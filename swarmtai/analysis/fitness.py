@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,7 +41,9 @@ def mann_whitney(a: npt.ArrayLike, b: npt.ArrayLike) -> MannWhitney:
     return MannWhitney(float(result.statistic), float(result.pvalue))
 
 
-def compare_methods(groups: dict[str, Sequence[Run]]) -> list[tuple[str, str, MannWhitney]]:
+def compare_methods(
+    groups: Mapping[str, Sequence[Run]],
+) -> list[tuple[str, str, MannWhitney]]:
     """Mann-Whitney U tests of the per-run highest fitness for every pair of methods."""
     names = list(groups)
     highest = {m: highest_fitness(groups[m]) for m in names}

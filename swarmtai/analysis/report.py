@@ -68,11 +68,11 @@ def _save(fig: Any, path: Path) -> None:
 def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     """The report's tables for one task, as rows (the first row is the header)."""
     groups = runs.groups
-    highest = [["method", "runs", "median", "mean", "max"]]
+    highest: list[list[Any]] = [["method", "runs", "median", "mean", "max"]]
     for method, members in groups.items():
         h = highest_fitness(members)
         highest.append([method, len(members), float(np.median(h)), float(h.mean()), float(h.max())])
-    tests = [["method A", "method B", "U", "p-value"]]
+    tests: list[list[Any]] = [["method A", "method B", "U", "p-value"]]
     for a, b, result in compare_methods(groups):
         tests.append([a, b, result.statistic, result.p_value])
     complexity = [["fitness level"]]

@@ -59,7 +59,7 @@ class Genome:
     n_outputs: int
     nodes: tuple[NodeGene, ...]
     connections: tuple[ConnectionGene, ...]
-    _by_id: dict[int, NodeGene] = field(default=None, repr=False, compare=False, hash=False)  # type: ignore[assignment]
+    _by_id: dict[int, NodeGene] = field(default=None, repr=False, compare=False, hash=False)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "_by_id", {n.id: n for n in self.nodes})

@@ -68,7 +68,7 @@ def _field(obj: dict[str, Any], key: str, kind: type | tuple[type, ...], where: 
     # bool is an int in Python: reject it where a number is expected, and vice versa.
     if isinstance(value, bool) != (kind is bool) or not isinstance(value, kind):
         raise GenomeError(f"{where}: field '{key}' has the wrong type ({type(value).__name__})")
-    if kind is int and not 0 <= value <= MAX_ID:
+    if kind is int and isinstance(value, int) and not 0 <= value <= MAX_ID:
         raise GenomeError(f"{where}: field '{key}' must lie in 0..{MAX_ID}")
     if isinstance(value, int) and kind is not int and not isinstance(value, bool):
         try:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -210,5 +211,5 @@ def flatten(phenotypes: Sequence[Phenotype]) -> PhenotypeBatch:
 
 def _concat(parts: list[npt.NDArray], dtype: type) -> npt.NDArray:
     """Concatenate, keeping at least one element so kernels never receive empty arrays."""
-    joined = np.concatenate(parts).astype(dtype)
+    joined: npt.NDArray[Any] = np.concatenate(parts).astype(dtype)
     return joined if joined.size else np.zeros(1, dtype)

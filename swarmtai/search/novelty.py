@@ -68,8 +68,8 @@ class Archive:
     """The novelty archive: behaviours and the generation each entered."""
 
     dimension: int
-    behaviours: npt.NDArray[np.float64] = field(default=None)  # type: ignore[assignment]
-    generations: npt.NDArray[np.int64] = field(default=None)  # type: ignore[assignment]
+    behaviours: npt.NDArray[np.float64] = field(default=None)  # type: ignore[arg-type]
+    generations: npt.NDArray[np.int64] = field(default=None)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
         if self.behaviours is None:
@@ -89,7 +89,7 @@ class Archive:
     ) -> int:
         """Add each behaviour with ``probability`` (one draw per individual, in order); return
         how many joined."""
-        chosen = rng.random(behaviours.shape[0]) < probability
+        chosen = np.asarray(rng.random(behaviours.shape[0]) < probability, bool)
         self.behaviours = np.concatenate([self.behaviours, behaviours[chosen]])
         self.generations = np.concatenate(
             [self.generations, np.full(int(chosen.sum()), generation, np.int64)]

@@ -79,7 +79,7 @@ class Scorer:
         if self.mode == "fitness":
             return np.asarray(fitness, np.float64).copy()
         if self.mode == "random":
-            return rng.random(fitness.shape[0])
+            return np.asarray(rng.random(fitness.shape[0]), np.float64)
         if self.mode not in NOVELTY_MODES:
             raise ValueError(f"unknown scoring mode {self.mode!r}")
         if self.archive is None:

@@ -177,7 +177,7 @@ class _World:
         outputs = np.full((n, self.net.n_outputs), np.nan)
         wheels = np.zeros((n, 2))
         sensing = t % p.sensor_period == 0
-        for r in np.nonzero(self.alive)[0]:
+        for r in np.flatnonzero(self.alive).tolist():
             if sensing:
                 self.readings[r] = self.sense(r)
             inputs[r] = self.readings[r]
@@ -185,7 +185,10 @@ class _World:
             outputs[r] = self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
             if outputs[r, 2] <= 0.5:  # o2 > 0.5 stops both wheels (§3.1)
                 wheels[r] = (2.0 * outputs[r, :2] - 1.0) * p.max_speed
-        proposed = [arc_move(self.x[r], self.y[r], self.theta[r], *wheels[r], p) for r in range(n)]
+        proposed = [
+            arc_move(self.x[r], self.y[r], self.theta[r], wheels[r, 0], wheels[r, 1], p)
+            for r in range(n)
+        ]
         limit, two_r_sq = p.arena_half - p.robot_radius, (2.0 * p.robot_radius) ** 2
 
         def free(r: int) -> bool:
@@ -275,9 +278,10 @@ class _World:
                 if self.alive[r] and r != released and moved_sq < tol_sq and on_station:
                     self.owner, self.anchor = r, (self.x[r], self.y[r])
                     break
-        for r in np.nonzero(self.alive)[0]:
+        for r in np.flatnonzero(self.alive).tolist():
             gain = p.charge_rate * p.dt if self.owner == r else 0.0
-            self.energy[r] = min(p.energy_max, self.energy[r] - drain(*wheels[r], p) + gain)
+            spent = drain(wheels[r, 0], wheels[r, 1], p)
+            self.energy[r] = min(p.energy_max, self.energy[r] - spent + gain)
             if self.energy[r] <= 0.0:
                 self.energy[r], self.alive[r], self.death[r] = 0.0, False, t + 1
                 if self.owner == r:

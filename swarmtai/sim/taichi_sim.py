@@ -90,7 +90,7 @@ class _Buffers:
 TI_DTYPES = {"float32": "f32", "float64": "f64", "int32": "i32", "int8": "i8"}
 
 
-def _device_zeros(shape: tuple[int, ...], dtype: type) -> Any:
+def _device_zeros(shape: tuple[int, ...], dtype: Any) -> Any:
     import taichi as ti
 
     return ti.ndarray(getattr(ti, TI_DTYPES[np.dtype(dtype).name]), shape)
@@ -190,7 +190,7 @@ class TaichiSimulator:
         if grid_n < 1:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
-        inputs = [
+        inputs: list[Any] = [
             self._params,
             self._rays,
             np.ascontiguousarray(starts, np.float32),

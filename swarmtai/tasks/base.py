@@ -17,13 +17,29 @@ TRIAL_FITNESS_FLOOR = 1e-4
 class Task(Protocol):
     """A task fixes the swarm's structure and turns simulation records into fitness/behaviours."""
 
-    name: str
-    n_robots: int
-    n_inputs: int
-    n_outputs: int
-    sharing: bool
-    """True when robots have energy and the station exists (selects the kernel variant)."""
-    behaviour_names: tuple[str, ...]
+    @property
+    def name(self) -> str:
+        """``aggregation`` or ``sharing``."""
+
+    @property
+    def n_robots(self) -> int:
+        """Robots per arena (the paper's 7 and 5, §3.1, §4.1)."""
+
+    @property
+    def n_inputs(self) -> int:
+        """Network inputs: 17 (aggregation) or 26 (sharing)."""
+
+    @property
+    def n_outputs(self) -> int:
+        """Network outputs: left wheel, right wheel, stop (§3.1)."""
+
+    @property
+    def sharing(self) -> bool:
+        """True when robots have energy and the station exists (selects the kernel variant)."""
+
+    @property
+    def behaviour_names(self) -> tuple[str, ...]:
+        """The task's behaviour characterisations (§3.2, §4.2)."""
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
         """(G, T) fitness of every trial."""
