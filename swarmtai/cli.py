@@ -24,6 +24,15 @@ ARCH = click.option(
 )
 
 
+PLACEMENT_SEED = click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of the placements.",
+)
+
+
 @click.group()
 @click.version_option(package_name="swarmtai")
 def cli() -> None:
@@ -34,13 +43,7 @@ def cli() -> None:
 @click.argument("genome_path", metavar="GENOME.json", type=click.Path(path_type=Path))
 @click.option("--task", "task_name", required=True, help="aggregation or sharing.")
 @click.option("--trials", type=click.IntRange(min=1, max=100_000), default=10, show_default=True)
-@click.option(
-    "--seed",
-    type=click.IntRange(min=0),
-    default=0,
-    show_default=True,
-    help="Seed of the placements.",
-)
+@PLACEMENT_SEED
 @click.option(
     "--poses",
     "poses_path",
@@ -298,13 +301,7 @@ def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet
 )
 @click.option("--task", "task_name", help="aggregation or sharing (for a genome file).")
 @click.option("--trials", type=click.IntRange(min=1, max=10_000), default=1, show_default=True)
-@click.option(
-    "--seed",
-    type=click.IntRange(min=0),
-    default=0,
-    show_default=True,
-    help="Seed of the placements.",
-)
+@PLACEMENT_SEED
 @click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default: the run's).")
 @click.option(
     "--rrd", "rrd_path", required=True, type=click.Path(path_type=Path), help="Output recording."

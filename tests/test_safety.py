@@ -4,6 +4,7 @@ bad input (docs/evolution.md, "Safety")."""
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -11,6 +12,7 @@ import shutil
 import stat
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -182,13 +184,15 @@ def test_two_resumes_one_wins_the_other_is_refused(run_copy: Path) -> None:
     assert records == [0, 1, 2]
 
 
-def test_a_held_lock_names_its_holder(run_copy: Path) -> None:
+@contextlib.contextmanager
+def lock_holder(run_dir: Path) -> Iterator[int]:
+    """Another process holding ``run_dir``'s lock for the block; yields its PID."""
     holder = subprocess.Popen(
         [
             sys.executable,
             "-c",
-            "import sys, time; from pathlib import Path; from swarmtai.runs import RunLock\n"
-            f"with RunLock(Path({str(run_copy)!r})):\n"
+            "import time; from pathlib import Path; from swarmtai.runs import RunLock\n"
+            f"with RunLock(Path({str(run_dir)!r})):\n"
             "    print('locked', flush=True); time.sleep(60)",
         ],
         stdout=subprocess.PIPE,
@@ -196,12 +200,17 @@ def test_a_held_lock_names_its_holder(run_copy: Path) -> None:
     )
     try:
         assert holder.stdout.readline().strip() == "locked"  # type: ignore[union-attr]
-        before = tree(run_copy)
-        refused(swarmtai("evolve", "--resume", str(run_copy), "--quiet"), f"process {holder.pid}")
-        assert tree(run_copy) == before
+        yield holder.pid
     finally:
         holder.kill()
         holder.wait()
+
+
+def test_a_held_lock_names_its_holder(run_copy: Path) -> None:
+    with lock_holder(run_copy) as pid:
+        before = tree(run_copy)
+        refused(swarmtai("evolve", "--resume", str(run_copy), "--quiet"), f"process {pid}")
+        assert tree(run_copy) == before
 
 
 def test_preset_names_cannot_escape_runs(tmp_path: Path) -> None:
@@ -424,25 +433,10 @@ def test_overwrite_of_a_run_in_use_touches_nothing(run_copy: Path) -> None:
     """--overwrite of a run another process holds is refused, and that run's files stay, even
     when it has not finished a generation yet (no checkpoint)."""
     (run_copy / "checkpoint.json").unlink()
-    holder = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            "import time; from pathlib import Path; from swarmtai.runs import RunLock\n"
-            f"with RunLock(Path({str(run_copy)!r})):\n"
-            "    print('locked', flush=True); time.sleep(60)",
-        ],
-        stdout=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert holder.stdout.readline().strip() == "locked"  # type: ignore[union-attr]
+    with lock_holder(run_copy):
         before = tree(run_copy)
         done = swarmtai(
             "evolve", "--preset", "smoke-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
         )
         refused(done, "is in use by process")
         assert tree(run_copy) == before
-    finally:
-        holder.kill()
-        holder.wait()
