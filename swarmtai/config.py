@@ -177,14 +177,14 @@ class Config:
 
 def experiments_path() -> Path:
     """experiments.toml: ``$SWARMTAI_EXPERIMENTS``, else one in the working directory, else the
-    project's own (beside the package)."""
+    package's own (``swarmtai/experiments.toml``, installed with it)."""
     env = os.environ.get("SWARMTAI_EXPERIMENTS")
     if env:
         return Path(env)
     local = Path.cwd() / "experiments.toml"
     if local.is_file():
         return local
-    return Path(__file__).resolve().parent.parent / "experiments.toml"
+    return Path(__file__).resolve().parent / "experiments.toml"
 
 
 PRESET_NAME = re.compile(r"[a-z0-9][a-z0-9-]*")

@@ -1,4 +1,4 @@
-"""The command line (DESIGN.md §7): evaluate's JSON and trace, bench's JSON, and one-line
+"""The command line (README, "Command line"): evaluate's JSON and trace, bench's JSON, and one-line
 errors with exit code 2."""
 
 from __future__ import annotations
@@ -173,7 +173,7 @@ def test_bench_xor_json(capsys) -> None:
 
 
 def test_neat_never_imports_the_simulator() -> None:
-    """DESIGN.md §1: NEAT is task-agnostic and must run with no Taichi at all."""
+    """NEAT is task-agnostic (README, "Layout") and must run with no Taichi at all."""
     import subprocess
     import sys
 

@@ -1,4 +1,5 @@
-"""Configuration: presets, inheritance, overrides and their errors (DESIGN.md §6)."""
+"""Configuration: presets, inheritance, overrides and their errors (docs/evolution.md,
+"Presets")."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""Determinism (DESIGN.md §8): bit-identical results twice in a row, across processes and
-thread counts; new batches of the same task never recompile the kernel."""
+"""Determinism (docs/model.md, "Determinism"): bit-identical results twice in a row, across
+processes and thread counts; new batches of the same task never recompile the kernel."""
 
 from __future__ import annotations
 

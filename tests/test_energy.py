@@ -1,4 +1,4 @@
-"""Energy, death and the charging station (paper §4.1, DESIGN.md §4), on both simulators."""
+"""Energy, death and the charging station (paper §4.1, docs/model.md), on both simulators."""
 
 from __future__ import annotations
 

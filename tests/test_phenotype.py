@@ -1,4 +1,5 @@
-"""Phenotype compilation: recurrent links, evaluation order, CSR batches (DESIGN.md §5)."""
+"""Phenotype compilation: recurrent links, evaluation order, CSR batches (docs/evolution.md,
+"NEAT")."""
 
 from __future__ import annotations
 

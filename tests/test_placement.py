@@ -1,4 +1,4 @@
-"""Random start placements and poses files (paper §3.1, DESIGN.md §2)."""
+"""Random start placements and poses files (paper §3.1, docs/model.md "Placements")."""
 
 from __future__ import annotations
 
