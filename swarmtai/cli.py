@@ -396,6 +396,14 @@ def report(runs_dir: Path, out_dir: Path) -> None:
     "--set", "overrides", multiple=True, metavar="SECTION.KEY=VALUE", help="Override any value."
 )
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
+@click.option("--quiet", is_flag=True, help="No progress lines on stderr.")
+@click.option(
+    "--progress-every",
+    type=click.FloatRange(min=1.0, max=3600.0),
+    default=30.0,
+    show_default=True,
+    help="Seconds between progress lines.",
+)
 @ARCH
 def sweep(
     presets_: tuple[str, ...],
@@ -409,10 +417,13 @@ def sweep(
     trials: int | None,
     overrides: tuple[str, ...],
     as_json: bool,
+    quiet: bool,
+    progress_every: float,
     arch: str,
 ) -> None:
     """Run presets x seeds as Ray tasks; a restarted sweep skips finished runs and resumes the
-    unfinished ones."""
+    unfinished ones. Progress (runs done, running, left; each run's generation and best so far;
+    an ETA) goes to stderr while it runs."""
     from swarmtai.sweep import format_rows, parse_seeds
     from swarmtai.sweep import sweep as run_sweep
 
@@ -430,8 +441,69 @@ def sweep(
         cpus_per_run=cpus_per_run,
         gpus_per_run=gpus_per_run,
         arch=arch,
+        progress_stream=None if quiet else sys.stderr,
+        progress_every=progress_every,
     )
     click.echo(json.dumps(rows) if as_json else format_rows(rows))
+
+
+@cli.command()
+@click.option(
+    "--study",
+    type=click.Choice(["paper", "quick"]),
+    default="quick",
+    show_default=True,
+    help="paper: the 13 configurations x 30 seeds at full size; quick: the sharing contrast "
+    "(Fit, NS-simple, PMCNS-simple) reduced to about an hour on 2 cores (docs/reproduction.md).",
+)
+@click.option("--seeds", type=click.IntRange(min=1, max=1000), help="Seeds 0..N-1.")
+@click.option("--presets", "presets_", multiple=True, help="Replace the study's presets.")
+@click.option("--out", type=click.Path(path_type=Path), help="Default: reproduction-STUDY.")
+@click.option("--address", help="Ray cluster address (default: a local Ray instance).")
+@click.option("--cpus-per-run", type=click.FloatRange(min=0.1), default=1.0, show_default=True)
+@click.option("--gpus-per-run", type=click.FloatRange(min=0.0), default=0.0, show_default=True)
+@click.option("--quiet", is_flag=True, help="No progress lines on stderr.")
+@click.option("--json", "as_json", is_flag=True, help="Print the sweep's rows and verdicts.")
+@ARCH
+def reproduce(
+    study: str,
+    seeds: int | None,
+    presets_: tuple[str, ...],
+    out: Path | None,
+    address: str | None,
+    cpus_per_run: float,
+    gpus_per_run: float,
+    quiet: bool,
+    as_json: bool,
+    arch: str,
+) -> None:
+    """Run the paper's study (resumably: a second call continues it) into OUT/runs, then write
+    OUT/report: the report's figures and tables and paper-comparison.md, every published
+    number and claim beside ours with its test and verdict."""
+    from swarmtai.reproduce import reproduce as run_study
+    from swarmtai.reproduce import select
+
+    chosen = select(study, seeds, presets_)
+    out = out if out is not None else Path(f"reproduction-{study}")
+    result = run_study(
+        chosen,
+        out,
+        command="swarmtai " + " ".join(sys.argv[1:]) if sys.argv[1:] else "swarmtai reproduce",
+        address=address,
+        cpus_per_run=cpus_per_run,
+        gpus_per_run=gpus_per_run,
+        arch=arch,
+        progress_stream=None if quiet else sys.stderr,
+    )
+    if as_json:
+        click.echo(json.dumps(result))
+        return
+    counts = result["all"]
+    click.echo(
+        f"{len(result['rows'])} runs in {out / 'runs'}; the paper beside ours: "
+        f"{out / 'report' / 'paper-comparison.md'} ({counts['holds']} hold, {counts['fails']} "
+        f"fail, {counts['not testable']} not testable)"
+    )
 
 
 @cli.command()

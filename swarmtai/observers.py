@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from swarmtai.evolve import GenerationData, RunInfo, Summary
 from swarmtai.palette import ROBOT_COLOURS
+from swarmtai.progress import duration
 from swarmtai.runs import RECORDING
 
 
@@ -140,7 +141,8 @@ class RerunObserver:
 
 class ProgressObserver:
     """One status line per generation on stderr (rewritten in place on a terminal) with the
-    best and post-evaluated fitness, archive size and an ETA."""
+    best and post-evaluated fitness, archive size and an ETA. Generations are counted from 0,
+    as the run's files and ``--generation`` number them: ``gen 12/399`` is the 13th of 400."""
 
     wants_trajectories = False
 
@@ -163,9 +165,9 @@ class ProgressObserver:
         eta = (time.perf_counter() - self.began) / done * left
         mc = f" mc {r['mc']:.4f}" if r.get("mc") is not None else ""
         self._line(
-            f"gen {g + 1}/{self.total}  best {r['best_fitness']:.4f}  post {r['post_fitness']:.4f}"
+            f"gen {g}/{self.total - 1}  best {r['best_fitness']:.4f}  post {r['post_fitness']:.4f}"
             f"  best-so-far {r['best_so_far']:.4f}{mc}  archive {r['archive_size']}"
-            f"  species {r['species']}  ETA {_duration(eta)}"
+            f"  species {r['species']}  ETA {duration(eta)}"
         )
 
     def finish(self, summary: Summary) -> None:
@@ -179,13 +181,6 @@ class ProgressObserver:
         else:
             self.stream.write(text + (end or "\n"))
         self.stream.flush()
-
-
-def _duration(seconds: float) -> str:
-    seconds = round(seconds)
-    hours, rest = divmod(seconds, 3600)
-    minutes, secs = divmod(rest, 60)
-    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
 
 
 def make_observers(config: Any, run_dir: Path, *, progress: bool = True) -> list[Any]:

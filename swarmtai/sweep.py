@@ -16,9 +16,10 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from swarmtai.errors import SwarmtaiError
+from swarmtai.progress import SweepProgress, duration
 
 
 @dataclass(frozen=True)
@@ -92,8 +93,46 @@ def plan(spec: RunSpec, config: Any) -> str:
     return state
 
 
-def run_one(config_data: dict[str, Any], run_dir: str, state: str, arch: str) -> dict[str, Any]:
-    """Run, resume or skip one run (inside a Ray worker); return its summary row."""
+class ProgressBoard:
+    """Collects the runs' generations while a sweep runs (a Ray actor in the sweep; a plain
+    object in tests): run name -> (first generation computed here, latest, best so far)."""
+
+    def __init__(self) -> None:
+        self.runs: dict[str, tuple[int, int, float | None]] = {}
+
+    def report(self, name: str, generation: int, best_so_far: float | None) -> None:
+        first = self.runs.get(name, (generation, 0, None))[0]
+        self.runs[name] = (first, generation, best_so_far)
+
+    def snapshot(self) -> dict[str, tuple[int, int, float | None]]:
+        return dict(self.runs)
+
+
+class BoardObserver:
+    """An evolution observer that reports each finished generation to the sweep's board."""
+
+    wants_trajectories = False
+
+    def __init__(self, board: Any, name: str) -> None:
+        self.board, self.name = board, name
+
+    def start(self, info: Any) -> None:
+        pass
+
+    def generation(self, data: Any) -> None:
+        r = data.record
+        report = getattr(self.board.report, "remote", self.board.report)
+        report(self.name, int(r["generation"]), r["best_so_far"])
+
+    def finish(self, summary: Any) -> None:
+        pass
+
+
+def run_one(
+    config_data: dict[str, Any], run_dir: str, state: str, arch: str, board: Any = None
+) -> dict[str, Any]:
+    """Run, resume or skip one run (inside a Ray worker); return its summary row. Each finished
+    generation is reported to ``board`` (the sweep's progress), when given."""
     from swarmtai.config import Config
     from swarmtai.evolve import evolve, write_config
     from swarmtai.observers import make_observers
@@ -110,6 +149,8 @@ def run_one(config_data: dict[str, Any], run_dir: str, state: str, arch: str) ->
             write_config(path, config)  # the same configuration, possibly a longer budget
         if state != "done":
             observers = make_observers(config, path, progress=False)
+            if board is not None:
+                observers.append(BoardObserver(board, path.name))
             evolve(config, path, arch=arch, resume=state == "resume", observers=observers)
     records = read_records(path)
     return {
@@ -134,8 +175,12 @@ def sweep(
     cpus_per_run: float = 1.0,
     gpus_per_run: float = 0.0,
     arch: str = "cpu",
+    progress_stream: TextIO | None = None,
+    progress_every: float = 30.0,
 ) -> list[dict[str, Any]]:
-    """Fan the runs out as Ray tasks and wait for all of them; return one row per run."""
+    """Fan the runs out as Ray tasks and wait for all of them; return one row per run. While
+    they run, a progress line (:mod:`swarmtai.progress`) goes to ``progress_stream`` every
+    ``progress_every`` seconds and whenever a run ends."""
     from swarmtai.config import build_config
 
     try:
@@ -167,12 +212,17 @@ def sweep(
         os.chdir(here)
     try:
         task = ray.remote(num_cpus=cpus_per_run, num_gpus=gpus_per_run, max_retries=2)(run_one)
-        futures = [
-            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, arch)
+        board = ray.remote(num_cpus=0)(ProgressBoard).remote()
+        futures = {
+            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, arch, board): x
             for x, c, state in zip(specs, configs, states, strict=True)
-        ]
+        }
+        progress = SweepProgress.start(
+            [(x.run_dir.name, c.run.generations) for x, c in zip(specs, configs, strict=True)],
+            time.monotonic(),
+        )
         try:
-            rows = ray.get(futures)
+            rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
         except ray.exceptions.RayError as exc:
             last = str(exc).strip().splitlines()[-1]
             raise SwarmtaiError(f"a run of the sweep failed: {last}") from exc
@@ -180,6 +230,41 @@ def sweep(
         ray.shutdown()
         shutil.rmtree(neutral, ignore_errors=True)
     return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
+
+
+def _wait(
+    ray: Any,
+    futures: dict[Any, RunSpec],
+    board: Any,
+    progress: SweepProgress,
+    stream: TextIO | None,
+    every: float,
+) -> list[dict[str, Any]]:
+    """Collect the runs' rows as they end, printing the progress line on the way."""
+    rows: list[dict[str, Any]] = []
+    pending = list(futures)
+    last = time.monotonic()
+    while pending:
+        ready, pending = ray.wait(pending, num_returns=1, timeout=min(every, 5.0))
+        for name, (first, generation, best) in ray.get(board.snapshot.remote()).items():
+            progress.report(name, generation, best, first)
+        for future in ready:
+            row = ray.get(future)
+            rows.append(row)
+            progress.finish(Path(row["run_dir"]).name, row["generations"] - 1, row["best_so_far"])
+            if stream is not None and row["status"] != "skipped (complete)":
+                best = row["best_so_far"]
+                stream.write(
+                    f"{row['status']} {Path(row['run_dir']).name}: {row['generations']} "
+                    f"generations, best so far {'-' if best is None else f'{best:.4f}'} "
+                    f"({duration(row['seconds'])})\n"
+                )
+        now = time.monotonic()
+        if stream is not None and (ready or now - last >= every):
+            stream.write(progress.line(now) + "\n")
+            stream.flush()
+            last = now
+    return rows
 
 
 def format_rows(rows: Sequence[dict[str, Any]]) -> str:

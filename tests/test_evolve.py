@@ -1,5 +1,5 @@
 """`swarmtai evolve` end to end: the run directory, load_run, the rerun recording, determinism,
-and resuming after SIGKILL at every point of a generation's writes (DESIGN.md §7-8)."""
+and resuming after SIGKILL at every point of a generation's writes (README, "The run directory")."""
 
 from __future__ import annotations
 
@@ -131,7 +131,8 @@ def test_aggregation_novelty_run_through_the_cli(tmp_path: Path) -> None:
         "evolve", "--preset", "smoke-aggregation", "--out", str(out), "--generations", "2"
     )
     assert done.returncode == 0, done.stderr
-    assert "gen 2/2" in done.stderr  # the progress line
+    assert "gen 1/1 " in done.stderr  # the progress line counts from 0, as the files do
+    assert "gen 2/" not in done.stderr
     run = load_run(out)
     assert run.behaviours("cmcl").shape == (2, 12, 6)  # 150 steps: 3 samples of cm and of cl
     assert run.archive["behaviours"].shape[1] == 6

@@ -41,8 +41,15 @@ def test_parse_seeds() -> None:
 
 def test_sweep_restart_and_extension(tmp_path: Path) -> None:
     out = tmp_path / "sweep"
-    first = sweep(out, "--generations", "2")
+    first = sweep(out, "--generations", "2", "--progress-every", "1")
     assert first.returncode == 0, first.stderr
+    # live progress on stderr: a line as each run ends, the counts, generations from 0
+    progress = [line for line in first.stderr.splitlines() if line.startswith(("sweep ", "ran "))]
+    assert sum(line.startswith("ran ") for line in progress) == 4
+    assert "ran smoke-sharing-s1: 2 generations, best so far " in first.stderr
+    assert progress[-1].startswith("sweep ")
+    assert ": 4 done, 0 running, 0 left | ETA 0m00s" in progress[-1]
+    assert all(" gen 2/" not in line for line in progress)  # the last generation is 1/1
     rows = json.loads(first.stdout)
     assert [(r["preset"], r["seed"], r["status"], r["generations"]) for r in rows] == [
         ("smoke-aggregation", 0, "ran", 2),
@@ -58,6 +65,8 @@ def test_sweep_restart_and_extension(tmp_path: Path) -> None:
     again = sweep(out, "--generations", "2")
     assert again.returncode == 0, again.stderr
     assert {r["status"] for r in json.loads(again.stdout)} == {"skipped (complete)"}
+    assert "ran " not in again.stderr
+    assert ": 4 done, 0 running, 0 left" in again.stderr
     assert digests(out) == before  # no finished work was done again
     longer = sweep(out, "--generations", "3")
     assert longer.returncode == 0, longer.stderr

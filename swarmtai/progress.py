@@ -1,0 +1,94 @@
+"""Live progress of a sweep: runs done, running and left, each running run's generation and best
+so far, and an ETA (``swarmtai sweep`` and ``swarmtai reproduce`` print it on stderr).
+
+The state is plain data, fed by the sweep's driver from what the runs report (a Ray actor
+collects their generations); :meth:`SweepProgress.line` formats it, so it can be tested without
+Ray or a clock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+def duration(seconds: float) -> str:
+    """``1h05m``, ``4m07s``."""
+    seconds = round(max(seconds, 0.0))
+    hours, rest = divmod(seconds, 3600)
+    minutes, secs = divmod(rest, 60)
+    return f"{hours}h{minutes:02d}m" if hours else f"{minutes}m{secs:02d}s"
+
+
+@dataclass
+class RunProgress:
+    """One run as last reported: its latest finished generation (-1 before any) and best so
+    far, out of ``generations``."""
+
+    name: str
+    generations: int
+    generation: int = -1
+    best_so_far: float | None = None
+    first: int | None = None
+    """The first generation this sweep computed (later than 0 for a resumed run)."""
+
+
+@dataclass
+class SweepProgress:
+    """What the sweep knows: every run's progress, which are done, and when it began."""
+
+    runs: dict[str, RunProgress]
+    began: float
+    done: set[str] = field(default_factory=set)
+
+    @classmethod
+    def start(cls, names_and_budgets: list[tuple[str, int]], now: float) -> SweepProgress:
+        return cls({n: RunProgress(n, g) for n, g in names_and_budgets}, now)
+
+    def report(
+        self, name: str, generation: int, best_so_far: float | None, first: int | None = None
+    ) -> None:
+        """A run finished ``generation``, having started this sweep at ``first`` (default: the
+        first generation it reported). Reports may arrive late or twice: the latest wins."""
+        run = self.runs[name]
+        if run.first is None:
+            run.first = generation if first is None else first
+        if generation >= run.generation:
+            run.generation, run.best_so_far = generation, best_so_far
+
+    def finish(self, name: str, generation: int, best_so_far: float | None) -> None:
+        """A run is complete (or was already: then it computed nothing in this sweep)."""
+        run = self.runs[name]
+        if generation >= run.generation:
+            run.generation, run.best_so_far = generation, best_so_far
+        self.done.add(name)
+
+    @property
+    def running(self) -> list[RunProgress]:
+        return [r for n, r in self.runs.items() if n not in self.done and r.first is not None]
+
+    def eta(self, now: float) -> float | None:
+        """Seconds left at the rate this sweep has computed generations so far (None before
+        the first one)."""
+        computed = sum(
+            r.generation - r.first + 1 for r in self.runs.values() if r.first is not None
+        )
+        if computed <= 0 or now <= self.began:
+            return None
+        left = sum(r.generations - 1 - r.generation for r in self.runs.values())
+        return left * (now - self.began) / computed
+
+    def line(self, now: float) -> str:
+        """``sweep 12m30s: 3 done, 2 running, 13 left | sharing-fit-s3 gen 45/199 best 0.2130 |
+        ... | ETA 25m10s`` (generations counted from 0, as the run files number them)."""
+        running = self.running
+        left = len(self.runs) - len(self.done) - len(running)
+        parts = [
+            f"sweep {duration(now - self.began)}: {len(self.done)} done, "
+            f"{len(running)} running, {left} left"
+        ]
+        for r in running:
+            best = "-" if r.best_so_far is None else f"{r.best_so_far:.4f}"
+            parts.append(f"{r.name} gen {r.generation}/{r.generations - 1} best {best}")
+        eta = self.eta(now)
+        parts.append("ETA " + ("-" if eta is None else duration(eta)))
+        return " | ".join(parts)

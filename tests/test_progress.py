@@ -1,0 +1,30 @@
+"""The sweep's live progress line (swarmtai.progress), by hand."""
+
+from __future__ import annotations
+
+from swarmtai.progress import SweepProgress, duration
+
+
+def test_duration() -> None:
+    assert duration(0) == "0m00s"
+    assert duration(247.4) == "4m07s"
+    assert duration(3900) == "1h05m"
+    assert duration(-3) == "0m00s"
+
+
+def test_progress_line_counts_runs_and_projects_the_rest() -> None:
+    p = SweepProgress.start([("a-s0", 10), ("a-s1", 10), ("b-s0", 10), ("b-s1", 10)], now=100.0)
+    assert p.line(100.0) == "sweep 0m00s: 0 done, 0 running, 4 left | ETA -"
+    p.finish("b-s1", 9, 0.5)  # complete before the sweep began: it computed nothing here
+    p.report("a-s0", 3, 0.25)  # first report: generations 3.. are this sweep's
+    p.report("a-s0", 4, 0.3)
+    p.report("a-s1", 0, None)
+    p.report("a-s0", 2, 0.1)  # a late, older report changes nothing
+    # computed: a-s0 gens 3-4 (2), a-s1 gen 0 (1) = 3 in 60 s; left: 5 + 9 + 10 = 24 -> 480 s
+    assert p.line(160.0) == (
+        "sweep 1m00s: 1 done, 2 running, 1 left | a-s0 gen 4/9 best 0.3000 | "
+        "a-s1 gen 0/9 best - | ETA 8m00s"
+    )
+    p.finish("a-s0", 9, 0.6)
+    assert p.running[0].name == "a-s1"
+    assert p.line(160.0).startswith("sweep 1m00s: 2 done, 1 running, 1 left | a-s1 gen 0/9")
