@@ -230,6 +230,11 @@ class Run:
     def generations(self) -> int:
         return len(self.records)
 
+    @property
+    def finished(self) -> bool:
+        """Whether the run reached its configured ``run.generations``."""
+        return self.generations >= int(self.config["run"]["generations"])
+
     def column(self, name: str) -> npt.NDArray[np.float64]:
         """One field of every generation record as an array (None -> NaN)."""
         return np.array([np.nan if r[name] is None else r[name] for r in self.records], float)

@@ -1,4 +1,4 @@
-"""Sensor readings at hand-computed geometries (DESIGN.md §2), on both simulators.
+"""Sensor readings at hand-computed geometries (docs/model.md, "Sensors"), on both simulators.
 
 A reading is 2 d / range - 1, d the shortest hit distance over a sector's rays from the robot's
 perimeter. The first entry of the trace's inputs is what the robots sense at the start state.

@@ -30,9 +30,11 @@ def method_label(config: Mapping[str, Any]) -> str:
 
 @dataclass
 class RunSet:
-    """Runs grouped by method label, each group in path order."""
+    """Runs of one task grouped by method label, each group in path order; ``left_out`` holds
+    the unfinished runs that were not grouped."""
 
     groups: dict[str, list[Run]] = field(default_factory=dict)
+    left_out: list[Run] = field(default_factory=list)
 
     def __getitem__(self, method: str) -> list[Run]:
         return self.groups[method]
@@ -58,24 +60,49 @@ class RunSet:
         return tasks.pop()
 
 
-def load_runs(folder: str | Path, *, task: str | None = None) -> RunSet:
-    """Every run directory below ``folder`` (any depth), grouped by :func:`method_label`.
-
-    ``task`` keeps only the runs of one task. Runs with no finished generation are skipped.
-    """
+def tasks_under(folder: str | Path) -> list[str]:
+    """The tasks of the runs below ``folder`` (any depth), sorted."""
     root = Path(folder)
     if not root.is_dir():
         raise SwarmtaiError(f"{root} is not a folder of runs")
+    return sorted({load_run(c.parent).config["run"]["task"] for c in root.rglob(CONFIG)})
+
+
+def load_runs(folder: str | Path, *, task: str | None = None, unfinished: bool = False) -> RunSet:
+    """Every run directory of one task below ``folder`` (any depth), grouped by
+    :func:`method_label`.
+
+    ``task`` picks the task; it may be left out only when the folder holds runs of a single
+    task (the same method name, e.g. Fit, means different things in the two tasks). Unfinished
+    runs -- fewer generations than their ``run.generations`` -- are left out (and listed in
+    ``left_out``) unless ``unfinished=True``, so that a method's curves do not jump where a
+    run stops. Runs with no finished generation are skipped.
+    """
+    root = Path(folder)
+    if task is None:
+        found = tasks_under(root)
+        if len(found) > 1:
+            raise SwarmtaiError(
+                f"{root} holds runs of several tasks ({', '.join(found)}); "
+                "pass task='aggregation' or task='sharing'"
+            )
+    elif not root.is_dir():
+        raise SwarmtaiError(f"{root} is not a folder of runs")
     groups: dict[str, list[Run]] = {}
+    left_out: list[Run] = []
     for config_file in sorted(root.rglob(CONFIG)):
         run = load_run(config_file.parent)
         if not run.records or (task is not None and run.config["run"]["task"] != task):
             continue
+        if not run.finished and not unfinished:
+            left_out.append(run)
+            continue
         groups.setdefault(method_label(run.config), []).append(run)
     if not groups:
-        raise SwarmtaiError(f"no finished runs found under {root}")
+        which = f"{task} runs" if task else "runs"
+        raise SwarmtaiError(f"no finished {which} found under {root}")
     _check_comparable([r for members in groups.values() for r in members])
-    return RunSet(dict(sorted(groups.items())))
+    return RunSet(dict(sorted(groups.items())), left_out)
 
 
 def _check_comparable(runs: list[Run]) -> None:

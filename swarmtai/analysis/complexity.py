@@ -42,15 +42,33 @@ def simplest(
     return best
 
 
+def _fitness_complexity(run: Run) -> list[tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]]:
+    """Each generation's (fitness, complexity) arrays: the fitness in evolution (the harmonic
+    mean of the run's trials), as the paper's tables use."""
+    pops = [run.population(g) for g in range(run.generations)]
+    return [(p["fitness"], p["complexity"]) for p in pops]
+
+
+def least_complex_per_run(
+    runs: Sequence[Run], levels: Sequence[float]
+) -> dict[float, list[tuple[int, int]]]:
+    """Per level: (complexity, generation) of each run's least complex individual with fitness
+    >= level, for the runs that reached it -- the per-run values behind one row of Tables 2-3
+    and the samples of the paper's Mann-Whitney test on complexity (§4.5). Each population
+    file is read once, whatever the number of levels."""
+    loaded = [_fitness_complexity(run) for run in runs]
+    return {
+        float(level): [x for x in (simplest(gens, level) for gens in loaded) if x is not None]
+        for level in levels
+    }
+
+
 def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[ComplexityRow]:
     """One row per fitness level, averaged over the runs that reached it."""
-    loaded = []
-    for run in runs:  # each population file is read once, whatever the number of levels
-        pops = [run.population(g) for g in range(run.generations)]
-        loaded.append([(p["fitness"], p["complexity"]) for p in pops])
+    per_level = least_complex_per_run(runs, levels)
     rows = []
     for level in levels:
-        found = [x for x in (simplest(gens, level) for gens in loaded) if x is not None]
+        found = per_level[float(level)]
         rows.append(
             ComplexityRow(
                 level=float(level),

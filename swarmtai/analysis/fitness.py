@@ -52,3 +52,20 @@ def compare_methods(
         for i, a in enumerate(names)
         for b in names[i + 1 :]
     ]
+
+
+def per_generation_tests(
+    a: Sequence[Run], b: Sequence[Run]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Mann-Whitney U p-values of the best-so-far fitness of ``a`` against ``b`` at every
+    generation both groups reached in every run (the paper's "from generation 5 to 40, p <
+    0.01", §3.3), and the sign of the median difference (+1: ``a`` above). Both (G,)."""
+    curves_a, curves_b = best_so_far(a), best_so_far(b)
+    length = min(min(r.generations for r in a), min(r.generations for r in b))
+    p_values = np.ones(length)
+    sign = np.zeros(length)
+    for g in range(length):
+        x, y = curves_a[:, g], curves_b[:, g]
+        p_values[g] = mann_whitney(x, y).p_value
+        sign[g] = np.sign(np.median(x) - np.median(y))
+    return p_values, sign

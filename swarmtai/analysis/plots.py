@@ -34,7 +34,7 @@ def fitness_trajectories(groups: Mapping[str, Sequence[Run]], title: str = ""):
         ax.plot(x, mean, label=f"{method} ({len(runs)} runs)")
         ax.fill_between(x, mean - se, mean + se, alpha=0.2)
     ax.set_xlabel("generation")
-    ax.set_ylabel("best fitness so far (post-evaluated)")
+    ax.set_ylabel("best so far (post-evaluated fitness)")
     ax.set_title(title or "Fitness trajectories")
     ax.legend(loc="lower right")
     fig.tight_layout()
@@ -47,7 +47,7 @@ def highest_fitness_boxplot(groups: Mapping[str, Sequence[Run]], title: str = ""
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     data = [highest_fitness(runs) for runs in groups.values()]
     ax.boxplot(data, tick_labels=list(groups))
-    ax.set_ylabel("highest fitness (post-evaluated)")
+    ax.set_ylabel("highest post-evaluated fitness per run")
     ax.set_title(title or "Highest fitness per run")
     fig.tight_layout()
     return fig
@@ -73,28 +73,101 @@ def exploration_map(
     return fig
 
 
-def som_map(behaviour_map: BehaviourMap, shares: npt.NDArray[np.float64], title: str = ""):
-    """The Kohonen map as the paper draws it: each neuron a cell with its behaviour vector as a
-    small line plot (bars for vectors of up to 4 values), shaded by the share of individuals
-    mapped to it (paper Fig. 3-5)."""
+COMPONENTS = {
+    "simple": ("survivors", "energy"),
+    "extra": ("survivors", "energy", "speed", "distance"),
+}
+"""Names of the components of b_simple (Eq. 7) and b_extra (Eq. 8), for the map's bars."""
+CURVES = {
+    "cm": "mean distance to the centre of mass",
+    "cl": "number of clusters / N",
+    "cmcl": "b_cm, then b_cl",
+}
+"""What the curves of b_cm, b_cl (Eq. 3-4) and b_cmcl (Eq. 5) show, over the trial."""
+
+
+def som_map(
+    behaviour_map: BehaviourMap,
+    shares: npt.NDArray[np.float64],
+    title: str = "",
+    *,
+    behaviour: str = "",
+    vmax: float | None = None,
+):
+    """The Kohonen map as the paper draws it: each neuron a cell with its behaviour vector --
+    bars, one per component, for b_simple and b_extra; a curve over the trial for b_cm, b_cl
+    and b_cmcl -- on a background shaded by the share of individuals mapped to it (paper
+    Fig. 3-5, 9, 12). ``vmax`` fixes the top of the shading scale, so that the maps of several
+    methods share one scale; the colour bar gives it."""
     plt = _pyplot()
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import ListedColormap, Normalize
+
     rows, cols = behaviour_map.shape
-    fig, axes = plt.subplots(rows, cols, figsize=(1.3 * cols, 1.1 * rows), squeeze=False)
-    top = max(float(shares.max()), 1e-9)
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(1.4 * cols + 1.2, 1.2 * rows + 0.9), squeeze=False
+    )
+    norm = Normalize(0.0, max(vmax if vmax is not None else float(shares.max()), 1e-9))
+    cmap = ListedColormap(colormaps["Greys"](np.linspace(0.0, 0.75, 256)))  # bars stay visible
+    names = COMPONENTS.get(behaviour)
     for r in range(rows):
         for c in range(cols):
             ax = axes[r][c]
             share = shares[r * cols + c]
-            ax.set_facecolor((1 - 0.6 * share / top,) * 3)
+            ax.set_facecolor(cmap(norm(share)))
             vector = behaviour_map.weights[r, c]
             if vector.size <= 4:  # b_simple, b_extra: one bar per component
-                ax.bar(np.arange(vector.size), vector, color="black", width=0.6)
+                colours = ["tab:blue", "tab:orange", "tab:green", "tab:red"][: vector.size]
+                ax.bar(np.arange(vector.size), vector, color=colours, width=0.7)
             else:  # b_cm, b_cl, b_cmcl: the vector over time
-                ax.plot(vector, color="black", linewidth=0.8)
-            ax.set_ylim(-0.05, 1.05)
+                ax.plot(vector, color="tab:blue", linewidth=0.9)
+            ax.set_ylim(0.0, 1.0)
             ax.set_xticks([])
-            ax.set_yticks([])
+            ax.set_yticks([0.0, 1.0] if c == 0 else [])
+            ax.tick_params(labelsize=6)
             ax.set_title(f"{share:.1f}%", fontsize=7, pad=1)
-    fig.suptitle(title or "Kohonen map of behaviours")
+    if names:
+        handles = [
+            plt.Rectangle((0, 0), 1, 1, color=colour)
+            for colour in ["tab:blue", "tab:orange", "tab:green", "tab:red"][: len(names)]
+        ]
+        fig.legend(handles, names, loc="lower center", ncol=len(names), fontsize=7)
+    elif behaviour in CURVES:
+        fig.text(
+            0.5,
+            0.01,
+            f"each cell: {CURVES[behaviour]} over the trial (0-1)",
+            ha="center",
+            fontsize=7,
+        )
+    fig.colorbar(
+        ScalarMappable(norm=norm, cmap=cmap),
+        ax=axes,
+        fraction=0.04,
+        label="individuals mapped to the neuron (%)",
+    )
+    fig.suptitle(title or "Kohonen map of behaviours", fontsize=9)
+    return fig
+
+
+def pvalue_curves(
+    curves: Mapping[str, npt.NDArray[np.float64]], title: str = "", alphas=(0.05, 0.01)
+):
+    """Per-generation Mann-Whitney p-values of the best-so-far fitness for pairs of methods
+    (label -> (G,) p-values), on a log scale with the paper's significance levels (§3.3)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for label, p_values in curves.items():
+        ax.plot(np.arange(len(p_values)), np.maximum(p_values, 1e-12), label=label)
+    for alpha in alphas:
+        ax.axhline(alpha, color="grey", linestyle="--", linewidth=0.8)
+        ax.text(0, alpha, f" p = {alpha:g}", va="bottom", fontsize=7, color="grey")
+    ax.set_yscale("log")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("Mann-Whitney p (best so far, post-evaluated)")
+    ax.set_title(title or "Per-generation tests")
+    if curves:
+        ax.legend(loc="lower left", fontsize=7)
     fig.tight_layout()
     return fig

@@ -1,14 +1,23 @@
 """``swarmtai report RUNS_DIR --out REPORT_DIR``: the notebooks' analysis without a notebook.
 
-Writes, per task found under RUNS_DIR:
+Writes, per task found under RUNS_DIR (finished runs only; unfinished ones are listed):
 
-- ``TASK-fitness.png`` -- best-so-far fitness trajectories per method;
-- ``TASK-boxplot.png`` -- per-run highest fitness per method;
-- ``TASK-som.png`` and ``TASK-som.csv`` -- a Kohonen map trained on every method's behaviours
-  and each method's share of individuals per neuron;
-- ``sharing-exploration-METHOD.png`` -- the explored b_simple space (survivors x mean energy);
-- ``TASK-highest.csv``, ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``;
-- ``report.md`` -- all tables in Markdown, with the figures linked.
+- ``TASK-fitness.png`` -- mean best-so-far post-evaluated fitness per method (Fig. 2, 6, 11);
+- ``TASK-boxplot.png`` -- each run's highest post-evaluated fitness per method;
+- ``TASK-mann-whitney-generations.png`` / ``.csv`` -- per-generation Mann-Whitney p-values of
+  the best so far between methods (§3.3's "from generation 5 to 40, p < 0.01");
+- ``TASK-som-BC-METHOD.png`` and ``TASK-som-BC.csv`` -- one Kohonen map per behaviour (b_cm for
+  aggregation, Fig. 3; b_extra as in Fig. 9 and 12, and b_simple, for sharing) trained on every
+  method's behaviours, each method's share of individuals per neuron on one shading scale;
+- ``sharing-exploration-METHOD.png`` -- the explored b_simple space (Fig. 8, 10);
+- ``TASK-highest.csv``, ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``,
+  ``TASK-complexity-tests.csv``;
+- ``report.md`` -- all tables in Markdown, with the figures linked and the fitness each uses.
+
+Fitness: trajectories, box plots and the highest-fitness tests use the post-evaluated fitness
+(the best individual of each generation in ``run.post_trials`` fresh trials); the complexity
+tables use the fitness in evolution (the harmonic mean of the run's ``run.trials`` trials), as
+the paper's Tables 2-3 do.
 """
 
 from __future__ import annotations
@@ -19,22 +28,29 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-from swarmtai.analysis.collection import RunSet, load_runs
-from swarmtai.analysis.complexity import complexity_table
+from swarmtai.analysis.collection import RunSet, load_runs, tasks_under
+from swarmtai.analysis.complexity import least_complex_per_run
 from swarmtai.analysis.exploration import exploration_histogram
-from swarmtai.analysis.fitness import compare_methods, highest_fitness
+from swarmtai.analysis.fitness import (
+    compare_methods,
+    highest_fitness,
+    mann_whitney,
+    per_generation_tests,
+)
 from swarmtai.analysis.som import pooled_behaviours, train_map
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
 
-SOM_BEHAVIOUR = {"aggregation": "cm", "sharing": "simple"}
-"""The behaviour each task's Kohonen map is trained on (the paper's Fig. 3 uses b_cm)."""
+SOM_BEHAVIOURS = {"aggregation": ("cm",), "sharing": ("extra", "simple")}
+"""The behaviours each task's Kohonen maps are trained on: b_cm (Fig. 3), b_extra (Fig. 9, 12),
+and b_simple for comparison."""
 LEVELS = {
     "aggregation": [0.60, 0.65, 0.70, 0.75, 0.80, 0.85],
-    "sharing": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+    "sharing": [0.2, 0.4, 0.6, 0.8, 0.9],
 }
-"""Fitness levels of the complexity tables (the paper's Tables 2 and 3)."""
+"""Fitness levels of the complexity tables: the paper's Tables 2 and 3."""
 
 
 def _csv(rows: list[list[Any]]) -> str:
@@ -65,6 +81,22 @@ def _save(fig: Any, path: Path) -> None:
     write_atomic(path, lambda fh: fh.write(buffer.getvalue()))
 
 
+def _reference_pairs(methods: list[str]) -> list[tuple[str, str]]:
+    """The pairs the paper tests: every method against Fit, or every pair without Fit."""
+    if "Fit" in methods:
+        return [(m, "Fit") for m in methods if m != "Fit"]
+    return [(a, b) for i, a in enumerate(methods) for b in methods[i + 1 :]]
+
+
+def generation_tests(runs: RunSet) -> dict[str, npt.NDArray[np.float64]]:
+    """``"A vs B"`` -> per-generation Mann-Whitney p-values of the best so far (see
+    :func:`_reference_pairs` for the pairs)."""
+    return {
+        f"{a} vs {b}": per_generation_tests(runs.groups[a], runs.groups[b])[0]
+        for a, b in _reference_pairs(runs.methods)
+    }
+
+
 def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     """The report's tables for one task, as rows (the first row is the header)."""
     groups = runs.groups
@@ -79,14 +111,53 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     for method in groups:
         complexity[0] += [f"{method} runs", f"{method} generation", f"{method} complexity"]
     levels = LEVELS[task]
-    tables = {m: complexity_table(groups[m], levels) for m in groups}
-    for i, level in enumerate(levels):
+    per_run = {m: least_complex_per_run(groups[m], levels) for m in groups}
+    for level in levels:
         row: list[Any] = [level]
         for method in groups:
-            r = tables[method][i]
-            row += [r.runs_reaching, r.mean_generation, r.mean_complexity]
+            found = per_run[method][float(level)]
+            row += [
+                len(found),
+                float(np.mean([g for _, g in found])) if found else float("nan"),
+                float(np.mean([c for c, _ in found])) if found else float("nan"),
+            ]
         complexity.append(row)
-    return {"highest": highest, "mann-whitney": tests, "complexity": complexity}
+    complexity_tests: list[list[Any]] = [["fitness level", "method A", "method B", "U", "p-value"]]
+    for level in levels:
+        for a, b in _reference_pairs(list(groups)):
+            ca = [c for c, _ in per_run[a][float(level)]]
+            cb = [c for c, _ in per_run[b][float(level)]]
+            if ca and cb:
+                result = mann_whitney(ca, cb)
+                complexity_tests.append([level, a, b, result.statistic, result.p_value])
+            else:
+                complexity_tests.append([level, a, b, float("nan"), float("nan")])
+    curves = generation_tests(runs)
+    generations: list[list[Any]] = [["generation", *curves]]
+    length = max((len(v) for v in curves.values()), default=0)
+    for g in range(length):
+        generations.append(
+            [g, *(float(v[g]) if g < len(v) else float("nan") for v in curves.values())]
+        )
+    return {
+        "highest": highest,
+        "mann-whitney": tests,
+        "mann-whitney-generations": generations,
+        "complexity": complexity,
+        "complexity-tests": complexity_tests,
+    }
+
+
+TITLES = {
+    "highest": "Highest post-evaluated fitness per run (each run's final best so far)",
+    "mann-whitney": "Mann-Whitney U tests of the highest post-evaluated fitness (two-sided)",
+    "mann-whitney-generations": "Per-generation Mann-Whitney p-values of the best so far "
+    "(post-evaluated, two-sided)",
+    "complexity": "Least complex individual at or above each fitness level, fitness in "
+    "evolution (the harmonic mean of the run's trials), as in Tables 2-3: runs reaching the "
+    "level, mean generation, mean complexity (neurons + enabled connections)",
+    "complexity-tests": "Mann-Whitney U tests of the per-run least complexity at each level (§4.5)",
+}
 
 
 def write_report(
@@ -98,34 +169,51 @@ def write_report(
     root, out = Path(runs_dir), Path(out_dir)
     written: list[Path] = []
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
-    everything = load_runs(root)
-    tasks = sorted(
-        {r.config["run"]["task"] for members in everything.groups.values() for r in members}
-    )
-    for task in tasks:
-        runs = load_runs(root, task=task)
+    for task in tasks_under(root):
+        try:
+            runs = load_runs(root, task=task)
+        except SwarmtaiError as exc:
+            markdown += [f"## {task}", "", f"Nothing to report: {exc}.", ""]
+            continue
         groups = runs.groups
         markdown += [f"## {task}", ""]
         markdown += [", ".join(f"{m}: {len(rs)} runs" for m, rs in groups.items()), ""]
+        if runs.left_out:
+            names = ", ".join(
+                f"{r.path.name} ({r.generations} of {r.config['run']['generations']} generations)"
+                for r in runs.left_out
+            )
+            markdown += [f"Unfinished runs, left out: {names}.", ""]
+        tables = task_tables(runs, task)
+        titles = dict(TITLES)
         figures = {
             f"{task}-fitness.png": plots.fitness_trajectories(
-                groups, f"{task}: fitness trajectories"
+                groups, f"{task}: best so far, post-evaluated (mean ± s.e.)"
             ),
             f"{task}-boxplot.png": plots.highest_fitness_boxplot(
-                groups, f"{task}: highest fitness"
+                groups, f"{task}: highest post-evaluated fitness per run"
+            ),
+            f"{task}-mann-whitney-generations.png": plots.pvalue_curves(
+                generation_tests(runs),
+                f"{task}: per-generation Mann-Whitney tests of the best so far",
             ),
         }
-        name = SOM_BEHAVIOUR[task]
-        samples = {m: pooled_behaviours(rs, name) for m, rs in groups.items()}
-        som = train_map(samples, som_shape)
-        som_rows: list[list[Any]] = [["region", *groups]]
-        shares = {m: som.shares(samples[m]) for m in groups}
-        for region in range(som_shape[0] * som_shape[1]):
-            som_rows.append([region, *(float(shares[m][region]) for m in groups)])
-        for method in groups:
-            figures[f"{task}-som-{method}.png"] = plots.som_map(
-                som, shares[method], f"{task}, b_{name}: {method}"
+        for name in SOM_BEHAVIOURS[task]:
+            samples = {m: pooled_behaviours(rs, name) for m, rs in groups.items()}
+            som = train_map(samples, som_shape)
+            shares = {m: som.shares(samples[m]) for m in groups}
+            top = max(float(v.max()) for v in shares.values())
+            som_rows: list[list[Any]] = [["region", *groups]]
+            for region in range(som_shape[0] * som_shape[1]):
+                som_rows.append([region, *(float(shares[m][region]) for m in groups)])
+            tables[f"som-{name}"] = som_rows
+            titles[f"som-{name}"] = (
+                f"Share of individuals per Kohonen-map region, b_{name} (%, as Table 1)"
             )
+            for method in groups:
+                figures[f"{task}-som-{name}-{method}.png"] = plots.som_map(
+                    som, shares[method], f"{task}, b_{name}: {method}", behaviour=name, vmax=top
+                )
         if task == "sharing":
             for method, members in groups.items():
                 counts, xe, ye = exploration_histogram(members, "simple")
@@ -136,22 +224,15 @@ def write_report(
             _save(fig, out / filename)
             written.append(out / filename)
             markdown += [f"![{filename}]({filename})", ""]
-        tables = task_tables(runs, task)
-        tables["som"] = som_rows
-        titles = {
-            "highest": "Highest post-evaluated fitness per run",
-            "mann-whitney": "Mann-Whitney U tests of the highest fitness (two-sided)",
-            "complexity": "Least complex individual above each fitness level (Tables 2-3)",
-            "som": f"Share of individuals per Kohonen-map region, b_{name} (%, Table 1)",
-        }
         for key, rows in tables.items():
             path = out / f"{task}-{key}.csv"
             write_text_atomic(path, _csv(rows))
             written.append(path)
-            markdown += [f"### {titles[key]}", "", markdown_table(rows)]
+            if key != "mann-whitney-generations":  # long: the CSV and the figure hold it
+                markdown += [f"### {titles[key]}", "", markdown_table(rows)]
     path = out / "report.md"
     write_text_atomic(path, "\n".join(markdown))
     written.append(path)
-    if not written:
+    if len(written) == 1:
         raise SwarmtaiError(f"nothing to report under {root}")
     return written

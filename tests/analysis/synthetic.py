@@ -24,6 +24,7 @@ def make_run(
 ) -> Path:
     """A run with one record and one population file per generation."""
     overrides = [f"search.mode={mode}"] if mode else []
+    overrides.append(f"run.generations={len(best_so_far)}")  # a finished run
     config: Config = build_config(preset, overrides)
     path.mkdir(parents=True)
     (path / "config.toml").write_text(tomli_w.dumps(config.to_dict()))

@@ -52,10 +52,41 @@ def test_load_runs_groups_by_method(runs_dir) -> None:
     assert runs.methods == ["Fit", "NS-simple"]
     assert [r.path.name for r in runs["Fit"]] == ["fit-0", "fit-1"]
     assert runs.task == "sharing"
-    with pytest.raises(SwarmtaiError, match="no finished runs"):
+    with pytest.raises(SwarmtaiError, match="no finished aggregation runs"):
         load_runs(runs_dir, task="aggregation")
     with pytest.raises(SwarmtaiError, match="not a folder"):
         load_runs(runs_dir / "missing")
+
+
+def test_a_folder_of_both_tasks_needs_a_task(runs_dir) -> None:
+    make_run(
+        runs_dir / "agg",
+        preset="aggregation-fit",
+        best_so_far=[0.6],
+        fitness=[[0.6]],
+        complexity=[[71]],
+    )
+    with pytest.raises(SwarmtaiError, match=r"several tasks \(aggregation, sharing\); pass task="):
+        load_runs(runs_dir)
+    assert load_runs(runs_dir, task="aggregation").methods == ["Fit"]
+    assert load_runs(runs_dir, task="sharing")["Fit"][0].path.name == "fit-0"
+
+
+def test_unfinished_runs_are_left_out_unless_asked_for(runs_dir) -> None:
+    import tomli_w
+
+    from swarmtai.config import tomllib
+
+    config = runs_dir / "fit-1" / "config.toml"
+    data = tomllib.loads(config.read_text())
+    data["run"]["generations"] = 5  # 2 of 5 generations done
+    config.write_text(tomli_w.dumps(data))
+    runs = load_runs(runs_dir, task="sharing")
+    assert [r.path.name for r in runs["Fit"]] == ["fit-0"]
+    assert [r.path.name for r in runs.left_out] == ["fit-1"]
+    everything = load_runs(runs_dir, task="sharing", unfinished=True)
+    assert [r.path.name for r in everything["Fit"]] == ["fit-0", "fit-1"]
+    assert not everything["Fit"][1].finished
 
 
 def test_runs_with_different_trials_are_not_mixed(runs_dir) -> None:
@@ -64,7 +95,7 @@ def test_runs_with_different_trials_are_not_mixed(runs_dir) -> None:
     from swarmtai.config import build_config
 
     other = make_run(runs_dir / "short", best_so_far=[0.1], fitness=[[0.1]], complexity=[[71]])
-    config = build_config("sharing-fit", ["sim.steps=100"])
+    config = build_config("sharing-fit", ["sim.steps=100", "run.generations=1"])
     (other / "config.toml").write_text(tomli_w.dumps(config.to_dict()))
     with pytest.raises(SwarmtaiError, match="cannot be compared"):
         load_runs(runs_dir)

@@ -1,0 +1,167 @@
+"""The paper's published numbers and claims, read from ``paper.toml`` (shipped with the package).
+
+Gomes, Urbano & Christensen (2013) report three kinds of results that a reproduction can be
+checked against: single numbers (the random-population anchors of §3.3 and §4.2), tables
+(Tables 1-3) and statements of the text with a method pair, a direction and a p-value (§3.3-3.5,
+§4.3-4.5, §6.4). Each entry names its source; :mod:`swarmtai.analysis.comparison` checks them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from swarmtai.errors import SwarmtaiError
+
+PAPER = Path(__file__).resolve().parent / "paper.toml"
+KIND_FIELDS = {
+    "greater": ("alpha",),
+    "no_difference": ("alpha",),
+    "greater_during": ("first", "last", "alpha"),
+    "below": ("threshold",),
+    "share_of_runs": ("threshold", "paper_share", "alpha"),
+    "simpler": ("levels",),
+    "concentrated": ("behaviour", "alpha"),
+}
+"""The fields each kind of claim needs besides its methods."""
+MEASURES = (
+    "initial_best_fitness",
+    "initial_survivor_share",
+    "least_complexity",
+    "least_complexity_generation",
+    "paper_som_region",
+)
+
+
+@dataclass(frozen=True)
+class PaperValue:
+    """One number of the paper and how ours is measured."""
+
+    id: str
+    task: str
+    source: str
+    text: str
+    paper: float
+    measure: str
+    method: str
+    tolerance: float
+    requires: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class TableColumn:
+    name: str
+    method: str
+    measure: str
+    tolerance: float | None = None
+
+
+@dataclass(frozen=True)
+class PaperTable:
+    """One of the paper's tables: rows of (key, value per column)."""
+
+    id: str
+    task: str
+    source: str
+    text: str
+    key: str
+    columns: tuple[TableColumn, ...]
+    rows: tuple[tuple[Any, ...], ...]
+    requires: dict[str, Any] = field(default_factory=dict)
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class PaperClaim:
+    """A statement of the paper's text, checked with a test (see paper.toml's header)."""
+
+    id: str
+    task: str
+    source: str
+    text: str
+    kind: str
+    methods: tuple[str, ...]
+    alpha: float | None = None
+    requires: dict[str, Any] = field(default_factory=dict)
+    first: int | None = None
+    last: int | None = None
+    threshold: float | None = None
+    below: bool = False
+    paper_share: float | None = None
+    levels: tuple[float, ...] = ()
+    behaviour: str | None = None
+
+
+@dataclass(frozen=True)
+class Paper:
+    values: tuple[PaperValue, ...]
+    tables: tuple[PaperTable, ...]
+    claims: tuple[PaperClaim, ...]
+
+    @property
+    def entries(self) -> list[PaperValue | PaperTable | PaperClaim]:
+        return [*self.values, *self.tables, *self.claims]
+
+
+def _require(entry: dict[str, Any], keys: tuple[str, ...], where: str) -> None:
+    missing = [k for k in keys if not entry.get(k)]
+    if missing:
+        raise SwarmtaiError(f"{where}: entry {entry.get('id', '?')} lacks {', '.join(missing)}")
+
+
+def load_paper(path: Path = PAPER) -> Paper:
+    """Read and check ``paper.toml``: every entry has an id, a task, a source and a text; ids
+    are unique; kinds, measures and the fields each kind needs are known."""
+    from swarmtai.config import tomllib
+
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise SwarmtaiError(f"cannot read {path}: {exc}") from exc
+    try:
+        return _build(data, path)
+    except TypeError as exc:  # an unknown or missing field
+        raise SwarmtaiError(f"{path.name}: {exc}") from exc
+
+
+def _build(data: dict[str, Any], path: Path) -> Paper:
+    base = ("id", "task", "source", "text")
+    values: list[PaperValue] = []
+    tables: list[PaperTable] = []
+    claims: list[PaperClaim] = []
+    for entry in data.get("value", []):
+        _require(entry, (*base, "measure", "method"), path.name)
+        values.append(PaperValue(**entry))
+    for entry in data.get("table", []):
+        _require(entry, (*base, "key", "columns", "rows"), path.name)
+        columns = tuple(TableColumn(**c) for c in entry["columns"])
+        rows = tuple(tuple(r) for r in entry["rows"])
+        if any(len(r) != len(columns) + 1 for r in rows):
+            raise SwarmtaiError(f"{path.name}: {entry['id']} has a row of the wrong length")
+        tables.append(PaperTable(**{**entry, "columns": columns, "rows": rows}))
+    for entry in data.get("claim", []):
+        _require(entry, (*base, "kind", "methods"), path.name)
+        fields = {**entry, "methods": tuple(entry["methods"])}
+        fields["levels"] = tuple(entry.get("levels", ()))
+        claims.append(PaperClaim(**fields))
+    paper = Paper(tuple(values), tuple(tables), tuple(claims))
+    ids = [e.id for e in paper.entries]
+    if len(set(ids)) != len(ids):
+        raise SwarmtaiError(f"{path.name}: duplicate ids")
+    for claim in paper.claims:
+        if claim.kind not in KIND_FIELDS:
+            raise SwarmtaiError(f"{path.name}: {claim.id} has unknown kind {claim.kind!r}")
+        lacking = [f for f in KIND_FIELDS[claim.kind] if getattr(claim, f) in (None, ())]
+        pairs = claim.kind not in ("below", "share_of_runs")
+        if lacking or len(claim.methods) != (2 if pairs else 1):
+            raise SwarmtaiError(
+                f"{path.name}: {claim.id} ({claim.kind}) needs {2 if pairs else 1} methods"
+                + (f" and {', '.join(lacking)}" if lacking else "")
+            )
+    measures = [v.measure for v in paper.values]
+    measures += [c.measure for t in paper.tables for c in t.columns]
+    unknown = sorted(set(measures) - set(MEASURES))
+    if unknown:
+        raise SwarmtaiError(f"{path.name}: unknown measures {', '.join(unknown)}")
+    return paper

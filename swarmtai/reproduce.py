@@ -1,0 +1,218 @@
+"""``swarmtai reproduce``: the paper's study from one command, with its numbers beside ours.
+
+A study is a set of presets x seeds at given sizes. ``reproduce`` runs it through the sweep
+(resumably: a second call skips the finished runs and continues the others) into
+``OUT/runs/``, then writes ``OUT/report/``: the figures and tables of ``swarmtai report`` and
+``paper-comparison.md``, every number and claim of the paper (``analysis/paper.toml``) checked
+against the runs (:mod:`swarmtai.analysis.comparison`). docs/reproduction.md describes both
+studies and how the comparison reads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from swarmtai.errors import SwarmtaiError
+
+PAPER_PRESETS = (
+    "aggregation-fit",
+    "aggregation-random",
+    "aggregation-ns-cm",
+    "aggregation-ns-cl",
+    "aggregation-ns-cmcl",
+    "sharing-fit",
+    "sharing-random",
+    "sharing-ns",
+    "sharing-ns-extra",
+    "sharing-pmcns",
+    "sharing-pmcns-extra",
+    "sharing-scalarization",
+    "sharing-scalarization-extra",
+)
+"""The paper's 13 configurations (§3.2, §4.2, §6.3)."""
+
+
+@dataclass(frozen=True)
+class Study:
+    """Presets x seeds 0..seeds-1, each with the presets' values changed by ``overrides``
+    (``section.key=value``, as ``--set``)."""
+
+    name: str
+    description: str
+    presets: tuple[str, ...]
+    seeds: int
+    overrides: tuple[str, ...] = ()
+
+
+STUDIES = {
+    "paper": Study(
+        "paper",
+        "the paper's study: its 13 configurations x 30 seeds at full size (population 200, "
+        "10 trials, 100 post-evaluation trials, 250 aggregation and 400 sharing generations)",
+        PAPER_PRESETS,
+        30,
+    ),
+    "quick": Study(
+        "quick",
+        "a reduced study of the sharing contrast -- Fit vs NS-simple vs PMCNS-simple -- that "
+        "runs in about an hour on a 2-core CPU: 6 seeds, 200 generations, population 100, "
+        "5 trials, 50 post-evaluation trials (trials keep the paper's 2500 steps)",
+        ("sharing-fit", "sharing-ns", "sharing-pmcns"),
+        6,
+        (
+            "run.generations=200",
+            "neat.population=100",
+            "run.trials=5",
+            "run.post_trials=50",
+        ),
+    ),
+}
+
+
+def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) -> Study:
+    """A study by name, with its seed count or presets replaced when given."""
+    if study not in STUDIES:
+        raise SwarmtaiError(f"unknown study '{study}' (known: {', '.join(STUDIES)})")
+    chosen = STUDIES[study]
+    return Study(
+        chosen.name,
+        chosen.description,
+        tuple(presets) or chosen.presets,
+        chosen.seeds if seeds is None else seeds,
+        chosen.overrides,
+    )
+
+
+def what_was_run(study: Study, runs_dir: Path, command: str) -> list[str]:
+    """The comparison's opening: the command, the study, and per preset the sizes read back from
+    the runs themselves, with the unfinished runs named."""
+    from swarmtai.analysis.collection import method_label
+    from swarmtai.runs import CONFIG, load_run
+
+    lines = [
+        f"Command: `{command}`",
+        "",
+        f"Study `{study.name}`: {study.description}.",
+        "",
+        "| preset | method | runs (finished) | seeds | generations | population | trials | "
+        "post-evaluation trials | steps per trial |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    unfinished: list[str] = []
+    seconds = 0.0
+    for preset in study.presets:
+        runs = [
+            load_run(p.parent)
+            for p in sorted(runs_dir.glob(f"{preset}-s*/{CONFIG}"))
+            if p.parent.name[len(preset) + 2 :].isdigit()
+        ]
+        if not runs:
+            lines.append(f"| {preset} | | 0 | | | | | | |")
+            continue
+        config = runs[0].config
+        done = [r for r in runs if r.finished]
+        unfinished += [
+            f"{r.path.name} ({r.generations} of {r.config['run']['generations']})"
+            for r in runs
+            if not r.finished
+        ]
+        seconds += sum(float(x["seconds"]["total"]) for r in runs for x in r.records)
+        seeds = sorted(int(r.config["run"]["seed"]) for r in runs)
+        lines.append(
+            f"| {preset} | {method_label(config)} | {len(runs)} ({len(done)}) | "
+            f"{_ranges(seeds)} | {config['run']['generations']} | "
+            f"{config['neat']['population']} | {config['run']['trials']} | "
+            f"{config['run']['post_trials']} | {config['sim']['steps']} |"
+        )
+    lines.append("")
+    if unfinished:
+        lines.append(
+            "Unfinished runs, left out of the comparison and the report's curves: "
+            + ", ".join(unfinished)
+            + "."
+        )
+    else:
+        lines.append("Every run finished.")
+    lines.append(
+        f"Compute: {seconds / 3600:.2f} h of run time (the sum of every generation's time in "
+        "every run; runs share the machine's cores)."
+    )
+    return lines
+
+
+def _ranges(values: Sequence[int]) -> str:
+    """``0-4, 7``."""
+    out: list[str] = []
+    for v in values:
+        if out and v == int(out[-1].split("-")[-1]) + 1:
+            out[-1] = f"{out[-1].split('-')[0]}-{v}"
+        else:
+            out.append(str(v))
+    return ", ".join(out)
+
+
+def reproduce(
+    study: Study,
+    out: Path,
+    *,
+    command: str,
+    address: str | None = None,
+    cpus_per_run: float = 1.0,
+    gpus_per_run: float = 0.0,
+    arch: str = "cpu",
+    progress_stream: TextIO | None = None,
+    progress_every: float = 30.0,
+) -> dict[str, Any]:
+    """Run (or continue) ``study`` into ``out/runs`` and write ``out/report``; return the sweep's
+    rows, the files written and the verdict counts."""
+    from swarmtai.analysis.collection import load_runs
+    from swarmtai.analysis.comparison import (
+        compare,
+        comparison_markdown,
+        table_notes,
+        verdict_counts,
+    )
+    from swarmtai.analysis.paper import load_paper
+    from swarmtai.analysis.report import write_report
+    from swarmtai.fileio import write_text_atomic
+    from swarmtai.runs import check_out_path
+    from swarmtai.sweep import sweep
+
+    paper = load_paper()  # a broken paper.toml is found before hours of runs
+    check_out_path(out)
+    if out.exists() and not out.is_dir():
+        raise SwarmtaiError(f"--out {out} is a file, not a folder")
+    runs_dir, report_dir = out / "runs", out / "report"
+    rows = sweep(
+        study.presets,
+        list(range(study.seeds)),
+        runs_dir,
+        overrides=study.overrides,
+        address=address,
+        cpus_per_run=cpus_per_run,
+        gpus_per_run=gpus_per_run,
+        arch=arch,
+        progress_stream=progress_stream,
+        progress_every=progress_every,
+    )
+    written = write_report(runs_dir, report_dir)
+    by_task = {}
+    for task in ("aggregation", "sharing"):
+        try:
+            by_task[task] = load_runs(runs_dir, task=task)
+        except SwarmtaiError:  # no finished run of this task
+            continue
+    checks = compare(paper, by_task)
+    text = comparison_markdown(checks, what_was_run(study, runs_dir, command), table_notes(paper))
+    path = report_dir / "paper-comparison.md"
+    write_text_atomic(path, text)
+    everything = [c for group in checks.values() for c in group]
+    return {
+        "rows": rows,
+        "written": [str(p) for p in [*written, path]],
+        "verdicts": {k: verdict_counts(v) for k, v in checks.items()},
+        "all": verdict_counts(everything),
+    }

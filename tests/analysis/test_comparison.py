@@ -1,0 +1,173 @@
+"""The paper's numbers as data (paper.toml) and the comparison of runs against them, on
+constructed runs whose verdicts are known by hand."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarmtai.analysis import load_runs
+from swarmtai.analysis.comparison import (
+    FAILS,
+    HOLDS,
+    UNTESTABLE,
+    check_claim,
+    check_table,
+    check_value,
+    compare,
+    comparison_markdown,
+    table_notes,
+)
+from swarmtai.analysis.paper import PAPER, load_paper
+from swarmtai.errors import SwarmtaiError
+from tests.analysis.synthetic import make_run
+
+
+def test_paper_toml_loads_and_every_entry_has_a_source() -> None:
+    paper = load_paper()
+    assert len(paper.values) == 2
+    assert [t.id for t in paper.tables] == ["table-1", "table-2", "table-3"]
+    assert len(paper.claims) >= 20
+    for entry in paper.entries:
+        assert entry.source.startswith(("§", "Table")), entry.id
+        assert entry.text
+        assert entry.task in ("aggregation", "sharing")
+    # Table 3 as published
+    table_3 = next(t for t in paper.tables if t.id == "table-3")
+    assert table_3.rows[-1] == (0.90, 268, 239, 145.70, 133.90)
+    claims = {c.id: c for c in paper.claims}
+    assert claims["sharing-ns-simple-above-fit"].methods == ("NS-simple", "Fit")
+    assert claims["sharing-ns-simple-above-fit"].alpha == 0.01
+    assert claims["aggregation-ns-cmcl-early"].first == 5
+    assert claims["aggregation-ns-cmcl-early"].last == 40
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda s: s.replace('source = "§3.3"\n', "", 1), "lacks source"),
+        (lambda s: s.replace('kind = "below"', 'kind = "sideways"'), "unknown kind"),
+        (lambda s: s.replace("threshold = 0.2\n", "", 1), "needs 1 methods and threshold"),
+        (lambda s: s.replace('measure = "initial_best_fitness"', 'measure = "x"'), "unknown"),
+        (lambda s: s.replace('kind = "below"', 'kind = "below"\nsurprise = 1'), "surprise"),
+        (lambda s: s + "\n[[value]\n", "cannot read"),
+    ],
+)
+def test_a_broken_paper_toml_is_one_error(tmp_path: Path, edit, message: str) -> None:
+    path = tmp_path / "paper.toml"
+    path.write_text(edit(PAPER.read_text(encoding="utf-8")), encoding="utf-8")
+    with pytest.raises(SwarmtaiError, match=message):
+        load_paper(path)
+
+
+def _sharing_runs(root: Path, preset: str, highest: list[float], **kwargs) -> None:
+    for i, h in enumerate(highest):
+        make_run(
+            root / f"{preset}-s{i}",
+            preset=preset,
+            best_so_far=[h / 2, h],
+            fitness=kwargs.get("fitness", [[0.1, 0.25], [0.3, 0.15]]),
+            complexity=kwargs.get("complexity", [[107, 110], [112, 108]]),
+            behaviour=kwargs.get("behaviour"),
+        )
+
+
+@pytest.fixture
+def study(tmp_path: Path):
+    """Five Fit runs far below five NS-simple runs; five PMCNS runs like Fit; one Random run
+    above 0.2. In generation 0, one of Fit's two genomes per run has a survivor."""
+    survivors = {"simple": np.array([[[0.2, 0.5], [0.0, 0.4]], [[0.0, 0.5], [0.0, 0.5]]])}
+    _sharing_runs(tmp_path, "sharing-fit", [0.10, 0.11, 0.12, 0.13, 0.14], behaviour=survivors)
+    _sharing_runs(
+        tmp_path,
+        "sharing-ns",
+        [0.80, 0.81, 0.82, 0.83, 0.84],
+        complexity=[[107, 120], [125, 121]],
+    )
+    _sharing_runs(tmp_path, "sharing-pmcns", [0.10, 0.115, 0.12, 0.135, 0.14])
+    _sharing_runs(tmp_path, "sharing-random", [0.3])
+    return load_runs(tmp_path, task="sharing")
+
+
+def _claim(claim_id: str):
+    return next(c for c in load_paper().claims if c.id == claim_id)
+
+
+def test_a_claim_that_holds(study) -> None:
+    check = check_claim(_claim("sharing-ns-simple-above-fit"), study)
+    assert check.verdict == HOLDS
+    # complete separation of 5 and 5 runs: the exact two-sided p is 2 / C(10, 5) = 2 / 252
+    assert check.p_value == pytest.approx(2 / 252)
+    assert "NS-simple median 0.820 (5 runs)" in check.ours
+    assert "Fit median 0.120 (5 runs)" in check.ours
+
+
+def test_claims_that_fail(study) -> None:
+    like = check_claim(_claim("pmcns-simple-like-ns-simple"), study)
+    assert like.verdict == FAILS  # p = 2/252 < 0.05: a difference where the paper saw none
+    assert like.p_value == pytest.approx(2 / 252)
+    low = check_claim(_claim("sharing-random-low"), study)
+    assert low.verdict == FAILS
+    assert low.ours == "highest of 1 Random runs: 0.300"
+    # direction matters: PMCNS is not above Fit here (their medians are equal)
+    assert check_claim(_claim("pmcns-simple-above-fit"), study).verdict == FAILS
+
+
+def test_claims_that_cannot_be_tested(study) -> None:
+    missing = check_claim(_claim("sharing-ns-simple-above-ns-extra"), study)
+    assert missing.verdict == UNTESTABLE
+    assert missing.ours == "no NS-extra runs of sharing"
+    assert missing.p_value is None
+    other_task = check_claim(_claim("aggregation-fit-vs-ns-cmcl"), None)
+    assert other_task.verdict == UNTESTABLE
+
+
+def test_share_of_runs_is_a_binomial_test(study) -> None:
+    from scipy.stats import binomtest
+
+    check = check_claim(_claim("sharing-fit-no-viable"), study)  # 5 of 5 Fit runs < 0.18
+    assert check.ours == "5 of 5 runs (100%)"
+    assert check.p_value == pytest.approx(binomtest(5, 5, 0.3333).pvalue)
+    assert check.verdict == FAILS  # p = 0.0041 < 0.05: not the paper's 10 of 30
+
+
+def test_numbers_and_table_cells(study) -> None:
+    paper = load_paper()
+    # ~1 % with a survivor; ours pools all 16 runs' generation 0: 5 of Fit's 10 genomes and
+    # all 22 others (the synthetic default behaviour has survivors 0.5)
+    share = check_value(paper.values[1], study)
+    assert share.verdict == FAILS
+    assert share.ours == "0.8438 (27 of 32 genomes)"
+    agg = check_value(paper.values[0], None)  # no aggregation runs
+    assert agg.verdict == UNTESTABLE
+    assert agg.ours == "no runs of aggregation"
+    table_3 = next(t for t in paper.tables if t.id == "table-3")
+    cells = {c.cell[1:]: c for c in check_table(table_3, study) if c.cell}
+    # Fit: the least complex individual >= 0.2 is generation 0's 110 in every run
+    assert cells[("0.2", "complexity Fit")].ours.startswith("110 (5 of 5 runs reached 0.2)")
+    assert cells[("0.2", "complexity Fit")].verdict == HOLDS  # |110 - 114.9| <= 6
+    assert cells[("0.2", "generation Fit")].verdict == FAILS  # 0 vs 65, tolerance 40
+    assert cells[("0.2", "complexity NS-simple")].ours.startswith("120 ")
+    assert cells[("0.2", "complexity NS-simple")].verdict == FAILS  # |120 - 110.5| > 6
+    assert cells[("0.4", "complexity Fit")].verdict == UNTESTABLE  # no run reached 0.4
+    assert cells[("0.4", "complexity Fit")].ours == "no run reached 0.4"
+
+
+def test_the_comparison_says_what_holds(study) -> None:
+    paper = load_paper()
+    checks = compare(paper, {"sharing": study})
+    text = comparison_markdown(checks, ["Study `test`."], table_notes(paper))
+    assert text.startswith("# Our study beside the paper\n\nStudy `test`.")
+    assert "| claims | " in text
+    assert "| NS-simple reaches significantly higher fitness than Fit | §4.3, Fig. 6 |" in text
+    # generation tolerance 40: 0 vs 65 differs, 0 vs 21 agrees; complexity tolerance 6
+    assert (
+        "| 0.2 | 65 / 0 (differs) | 21 / 0 (agrees) | 114.9 / 110 (agrees) | "
+        "110.5 / 120 (differs) |" in text
+    )
+    n = len(checks["claims"])
+    held = sum(c.verdict == HOLDS for c in checks["claims"])
+    failed = sum(c.verdict == FAILS for c in checks["claims"])
+    assert f"| claims | {held} | {failed} | {n - held - failed} |" in text

@@ -1,0 +1,47 @@
+"""`swarmtai reproduce`: a study runs through the sweep, resumes without redoing finished runs,
+and writes the report with paper-comparison.md."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pytest
+
+from swarmtai.errors import SwarmtaiError
+from swarmtai.reproduce import PAPER_PRESETS, STUDIES, Study, reproduce, select
+from tests.test_sweep import digests
+
+
+def test_the_studies() -> None:
+    paper = STUDIES["paper"]
+    assert paper.presets == PAPER_PRESETS
+    assert len(paper.presets) == 13
+    assert paper.seeds == 30
+    assert paper.overrides == ()  # the presets are the paper's sizes
+    quick = STUDIES["quick"]
+    assert quick.presets == ("sharing-fit", "sharing-ns", "sharing-pmcns")
+    assert select("quick", seeds=2).seeds == 2
+    assert select("quick", presets=["sharing-fit"]).presets == ("sharing-fit",)
+    with pytest.raises(SwarmtaiError, match="unknown study"):
+        select("huge")
+
+
+def test_reproduce_resumes_without_redoing_finished_runs(tmp_path: Path) -> None:
+    study = Study("tiny", "two smoke runs", ("smoke-sharing",), 2, ("run.generations=2",))
+    out = tmp_path / "study"
+    stream = io.StringIO()
+    first = reproduce(study, out, command="test", progress_stream=stream, progress_every=1)
+    assert [r["status"] for r in first["rows"]] == ["ran", "ran"]
+    assert "ran smoke-sharing-s1: 2 generations" in stream.getvalue()
+    comparison = (out / "report" / "paper-comparison.md").read_text()
+    assert "Command: `test`" in comparison
+    assert "| smoke-sharing | PMCNS-simple | 2 (2) | 0-1 | 2 | 12 | 2 | 3 | 150 |" in comparison
+    assert "Every run finished." in comparison
+    assert (out / "report" / "sharing-fitness.png").is_file()
+    assert first["all"]["holds"] + first["all"]["fails"] + first["all"]["not testable"] > 20
+    before = digests(out / "runs")
+    again = reproduce(study, out, command="test")
+    assert [r["status"] for r in again["rows"]] == ["skipped (complete)"] * 2
+    assert digests(out / "runs") == before  # no finished generation computed again
+    assert (out / "report" / "paper-comparison.md").read_text() == comparison
