@@ -100,18 +100,41 @@ def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Pat
     code, _, err = run_cli(capsys, "report", str(runs_root), "--out", str(out))
     assert code == 0, err
     names = {p.name for p in out.iterdir()}
-    for task, methods in (
-        ("aggregation", ["Fit", "NS-cmcl"]),
-        ("sharing", ["Fit", "PMCNS-simple"]),
-    ):
+    for task in ("aggregation", "sharing"):
         assert {f"{task}-fitness.png", f"{task}-boxplot.png"} <= names
         assert {
-            f"{task}-{t}.csv" for t in ("highest", "mann-whitney", "complexity", "som")
+            f"{task}-{t}.csv"
+            for t in (
+                "highest",
+                "mann-whitney",
+                "mann-whitney-generations",
+                "complexity",
+                "complexity-tests",
+            )
         } <= names
-        assert {f"{task}-som-{m}.png" for m in methods} <= names
+        assert f"{task}-mann-whitney-generations.png" in names
+    for task, behaviours, methods in (
+        ("aggregation", ["cm"], ["Fit", "NS-cmcl"]),
+        ("sharing", ["extra", "simple"], ["Fit", "PMCNS-simple"]),  # b_extra as in Fig. 9, 12
+    ):
+        for b in behaviours:
+            assert f"{task}-som-{b}.csv" in names
+            assert {f"{task}-som-{b}-{m}.png" for m in methods} <= names
     assert {"sharing-exploration-Fit.png", "sharing-exploration-PMCNS-simple.png"} <= names
     assert (out / "sharing-fitness.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    som = np.loadtxt(out / "aggregation-som.csv", delimiter=",", skiprows=1)
+    # the paper's sharing levels (Table 3), and one Mann-Whitney row per level and pair
+    levels = (out / "sharing-complexity.csv").read_text().splitlines()
+    assert [row.split(",")[0] for row in levels[1:]] == ["0.2", "0.4", "0.6", "0.8", "0.9"]
+    tests = (out / "sharing-complexity-tests.csv").read_text().splitlines()
+    assert tests[0] == "fitness level,method A,method B,U,p-value"
+    assert [row.split(",")[1:3] for row in tests[1:]] == [["PMCNS-simple", "Fit"]] * 5
+    generations = (out / "aggregation-mann-whitney-generations.csv").read_text().splitlines()
+    assert generations[0] == "generation,NS-cmcl vs Fit"
+    assert len(generations) == 1 + 3
+    report = (out / "report.md").read_text()
+    assert "fitness in evolution (the harmonic mean of the run's trials)" in report
+    assert "Highest post-evaluated fitness per run" in report
+    som = np.loadtxt(out / "aggregation-som-cm.csv", delimiter=",", skiprows=1)
     assert som[:, 1].sum() == pytest.approx(100.0)
     assert som[:, 2].sum() == pytest.approx(100.0)
     highest = (out / "sharing-highest.csv").read_text().splitlines()
