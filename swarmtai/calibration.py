@@ -59,7 +59,7 @@ def random_population(
         population = Population(task.n_inputs, task.n_outputs, config.neat, seed_rng(seed, 0))
         members = population.ask()
         poses = trial_poses(config, task, 0, len(members))
-        ev = evaluate(simulator, members, poses)
+        ev = evaluate(task, simulator, members, poses)
         survived = np.any(ev.result.death_step == -1, axis=(1, 2))
         rows.append(
             {

@@ -110,7 +110,7 @@ def evaluate(
         rng = np.random.default_rng(seed)
         poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
     simulator = TaichiSimulator(task, params, arch=arch)
-    ev = run_evaluation(simulator, [genome], poses, trace=trace_path is not None)
+    ev = run_evaluation(task, simulator, [genome], poses, trace=trace_path is not None)
     report: dict[str, Any] = {
         "task": task.name,
         "robots": task.n_robots,

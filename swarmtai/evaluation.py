@@ -15,6 +15,7 @@ import numpy.typing as npt
 
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.phenotype import Phenotype, compile_genome
+from swarmtai.sim.layout import WorldSpec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
 from swarmtai.tasks.base import Task, harmonic_mean
@@ -22,9 +23,10 @@ from swarmtai.tasks.base import Task, harmonic_mean
 
 class Simulator(Protocol):
     """What both simulators offer (:class:`~swarmtai.sim.taichi_sim.TaichiSimulator`,
-    :class:`~swarmtai.sim.reference.ReferenceSimulator`)."""
+    :class:`~swarmtai.sim.reference.ReferenceSimulator`): a world and its parameters. They know
+    nothing of tasks; this module joins the two."""
 
-    task: Task
+    spec: WorldSpec
     params: SimParams
 
     def run(
@@ -53,17 +55,21 @@ class Evaluation:
 
 
 def evaluate(
+    task: Task,
     simulator: Simulator,
     genomes: Sequence[Genome],
     poses: npt.NDArray[np.float64],
     *,
     trace: bool = False,
 ) -> Evaluation:
-    """Simulate ``genomes`` in the trials ``poses`` ((T, R, 3) or (G, T, R, 3)) and score them."""
-    return evaluate_phenotypes(simulator, [compile_genome(g) for g in genomes], poses, trace=trace)
+    """Simulate ``genomes`` in the trials ``poses`` ((T, R, 3) or (G, T, R, 3)) and score them
+    with ``task``'s fitness and behaviours."""
+    phenotypes = [compile_genome(g) for g in genomes]
+    return evaluate_phenotypes(task, simulator, phenotypes, poses, trace=trace)
 
 
 def evaluate_phenotypes(
+    task: Task,
     simulator: Simulator,
     phenotypes: Sequence[Phenotype],
     poses: npt.NDArray[np.float64],
@@ -71,7 +77,9 @@ def evaluate_phenotypes(
     trace: bool = False,
 ) -> Evaluation:
     """:func:`evaluate` for phenotypes compiled already."""
-    task, params = simulator.task, simulator.params
+    if simulator.spec.name != task.name:
+        raise ValueError(f"a {simulator.spec.name} simulator cannot score the {task.name} task")
+    params = simulator.params
     result = simulator.run(phenotypes, poses, trace=trace)
     trial_fitness = task.trial_fitness(result, params)
     return Evaluation(

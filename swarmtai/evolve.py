@@ -288,14 +288,18 @@ def evolve(
         lap("neat")
         phenotypes = [compile_genome(genome) for genome in genomes]
         lap("compile")
-        ev = evaluate_phenotypes(simulator, phenotypes, trial_poses(config, task, g, len(genomes)))
+        ev = evaluate_phenotypes(
+            task, simulator, phenotypes, trial_poses(config, task, g, len(genomes))
+        )
         lap("simulation")
         behaviour = ev.behaviours[s.behaviour]
         scores = scorer.score(ev.fitness, behaviour, g, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
         post_poses = stream_poses(config, task, g, POST_TRIALS, config.run.post_trials)
-        post = float(evaluate_phenotypes(simulator, [phenotypes[best]], post_poses).fitness[0])
+        post = float(
+            evaluate_phenotypes(task, simulator, [phenotypes[best]], post_poses).fitness[0]
+        )
         best_so_far = post if best_so_far is None else max(best_so_far, post)
         lap("post_evaluation")
         report = population.tell(scores)

@@ -30,15 +30,11 @@ TRAIL_EVERY = 5
 """Trails are sampled every 5 steps (0.5 s)."""
 TRAIL_WINDOWS = ((0, 50, 255), (50, 150, 130), (150, 300, 50))
 """(from, to, alpha) in steps before now: the trail's three fading segments."""
-OUTPUT_NAMES = ("left", "right", "stop")
 
 
 def input_names(task: Task) -> list[str]:
-    """Names of the network inputs, in input order (paper §3.1, §4.1; README, "Genome files")."""
-    names = [f"obstacle_{k}" for k in range(8)] + [f"robot_{k}" for k in range(8)]
-    if task.sharing:
-        return [*names, *(f"station_{k}" for k in range(8)), "energy", "charging"]
-    return [*names, "count"]
+    """Names of the network inputs, in input order (the task's WorldSpec; paper §3.1, §4.1)."""
+    return task.spec.input_names()
 
 
 @dataclass(frozen=True)
@@ -158,7 +154,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
             indexes=step_index,
             columns=rr.Scalars.columns(scalars=charging[1:, r].astype(np.float64)),
         )
-        for j, name in enumerate(OUTPUT_NAMES):
+        for j, name in enumerate(task.spec.outputs):
             rec.send_columns(
                 f"{prefix}/outputs/robot_{r}/{name}",
                 indexes=step_index,
@@ -221,7 +217,7 @@ def replay(
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
     simulator = TaichiSimulator(task, params, arch=arch)
-    ev = evaluate(simulator, [genome], poses, trace=True)
+    ev = evaluate(task, simulator, [genome], poses, trace=True)
     trace = ev.result.trace
     assert trace is not None
     out.parent.mkdir(parents=True, exist_ok=True)

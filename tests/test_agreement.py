@@ -36,13 +36,13 @@ def test_traces_agree(taichi_sims, task: str) -> None:
     compared up to the step where its poses first differ by 1e-3: every world must agree for
     at least 50 steps, most for the whole run, and within the agreeing steps all values match."""
     sim = taichi_sims[task]
-    ref = ReferenceSimulator(sim.task, sim.params)
+    ref = ReferenceSimulator(sim.spec, sim.params)
     rng = np.random.default_rng(21)
-    genomes = [random_complex(sim.task.n_inputs, rng, hidden=h) for h in (1, 3, 6)]
-    genomes.append(fully_connected(sim.task.n_inputs, 3, rng))
+    genomes = [random_complex(sim.spec.n_inputs, rng, hidden=h) for h in (1, 3, 6)]
+    genomes.append(fully_connected(sim.spec.n_inputs, 3, rng))
     phenotypes = [compile_genome(g) for g in genomes]
     assert sum(int(p.conn_recurrent.sum()) for p in phenotypes) > 10
-    poses = random_poses(2, sim.task.n_robots, sim.params, rng, avoid_station=sim.task.sharing)
+    poses = random_poses(2, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
     a = sim.run(phenotypes, poses, steps=STEPS, trace=True).trace
     b = ref.run(phenotypes, poses, steps=STEPS, trace=True).trace
     # at the start state every reading agrees to float32 precision
@@ -66,7 +66,7 @@ def test_traces_agree(taichi_sims, task: str) -> None:
 def test_records_agree_over_a_sharing_run(taichi_sims) -> None:
     """Per-trial records that feed F_s and b_extra, over 1700 steps with deaths."""
     sim = taichi_sims["sharing"]
-    ref = ReferenceSimulator(sim.task, sim.params)
+    ref = ReferenceSimulator(sim.spec, sim.params)
     rng = np.random.default_rng(4)
     phenotypes = [compile_genome(random_complex(26, rng, drive=d)) for d in (0.0, 3.0, 6.0)]
     poses = random_poses(1, 5, sim.params, rng, avoid_station=True)

@@ -33,8 +33,8 @@ def assert_no_overlap(pose: np.ndarray, radius: float = 0.04, half: float = 1.5)
 def test_long_random_runs_never_overlap(taichi_sims, task: str) -> None:
     sim = taichi_sims[task]
     rng = np.random.default_rng(11)
-    genomes = [random_complex(sim.task.n_inputs, rng) for _ in range(12)]
-    poses = random_poses(4, sim.task.n_robots, sim.params, rng, avoid_station=sim.task.sharing)
+    genomes = [random_complex(sim.spec.n_inputs, rng) for _ in range(12)]
+    poses = random_poses(4, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
     result = sim.run([compile_genome(g) for g in genomes], poses, trace=True)
     assert_no_overlap(result.trace.pose)
     # the runs are not trivial: robots moved and ran into each other or the walls
@@ -103,11 +103,11 @@ def test_slide_runs_never_overlap_and_match_the_reference_start(taichi_sims, tas
     from swarmtai.sim.reference import ReferenceSimulator
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
-    tk = taichi_sims[task].task
+    tk = taichi_sims[task].spec
     sim = TaichiSimulator(tk, SLIDE)
     rng = np.random.default_rng(12)
     genomes = [compile_genome(random_complex(tk.n_inputs, rng, drive=3.0)) for _ in range(6)]
-    poses = random_poses(3, tk.n_robots, SLIDE, rng, avoid_station=tk.sharing)
+    poses = random_poses(3, tk.robots, SLIDE, rng, avoid_station=tk.energy)
     pose = sim.run(genomes, poses, steps=1500, trace=True).trace.pose
     assert_no_overlap(pose)
     ref = ReferenceSimulator(tk, SLIDE).run(genomes[:2], poses[:2], steps=30, trace=True)

@@ -20,8 +20,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _batch(sim, seed: int, n: int, trials: int):
     rng = np.random.default_rng(seed)
-    genomes = [random_complex(sim.task.n_inputs, rng) for _ in range(n)]
-    poses = random_poses(trials, sim.task.n_robots, sim.params, rng, avoid_station=sim.task.sharing)
+    genomes = [random_complex(sim.spec.n_inputs, rng) for _ in range(n)]
+    poses = random_poses(trials, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
     return [compile_genome(g) for g in genomes], poses
 
 

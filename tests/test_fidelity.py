@@ -99,7 +99,7 @@ def test_each_genome_can_have_its_own_trials(taichi_sims) -> None:
         assert np.array_equal(together.trace.pose[g], alone.trace.pose[0])
         assert np.array_equal(together.stats[g], alone.stats[0])
     assert np.array_equal(together.trace.pose[:, :, 0], own.astype(np.float32))
-    ref = ReferenceSimulator(sim.task, sim.params).run(genomes, own, steps=3, trace=True)
+    ref = ReferenceSimulator(sim.spec, sim.params).run(genomes, own, steps=3, trace=True)
     assert np.abs(ref.trace.inputs[:, :, 0] - together.trace.inputs[:, :, 0]).max() < 1e-5
     with pytest.raises(ValueError, match="poses must be"):
         sim.run(genomes, own[:2], steps=2)

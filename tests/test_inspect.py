@@ -66,6 +66,23 @@ def test_replay_of_a_run(capsys, runs_root: Path, tmp_path: Path) -> None:
     assert "/trial_2/arena/robots" not in rows
 
 
+def test_replay_of_a_20_robot_run_uses_20_robots(capsys, tmp_path: Path) -> None:
+    run_dir = tmp_path / "big"
+    config = build_config(
+        "smoke-aggregation", ["run.generations=1", "run.robots=20", "log.rerun=false"]
+    )
+    evolve(config, run_dir)
+    out = tmp_path / "big.rrd"
+    args = ["replay", str(run_dir), "--trials", "1", "--steps", "10", "--rrd", str(out)]
+    code, _, err = run_cli(capsys, *args)
+    assert code == 0, err
+    rows = entity_rows(out)
+    assert rows["/trial_0/energy/robot_19"] == 11  # 20 robots: 0..19, start + 10 steps
+    assert "/trial_0/energy/robot_20" not in rows
+    # every arena frame holds 20 discs
+    assert rows["/trial_0/arena/robots"] == 11
+
+
 def test_replay_of_a_genome_file(capsys, tmp_path: Path) -> None:
     genome = Path(__file__).resolve().parents[1] / "examples" / "aggregation-initial.json"
     out = tmp_path / "g.rrd"

@@ -22,8 +22,8 @@ ATOL = 2e-6  # the kernel runs in float32
 def sense(make_sim, task: str, first: list[tuple[float, float, float]], far) -> np.ndarray:
     sim = make_sim(task)
     poses = np.array([list(p) for p in first] + [[x, y, 0.0] for x, y in far])
-    poses = poses[: sim.task.n_robots][None]
-    genome = always_stop(sim.task.n_inputs)
+    poses = poses[: sim.spec.robots][None]
+    genome = always_stop(sim.spec.n_inputs)
     from swarmtai.neat.phenotype import compile_genome
 
     result = sim.run([compile_genome(genome)], poses, steps=1, trace=True)

@@ -8,6 +8,8 @@ through the centre of each of ``n`` equal sub-sectors (docs/model.md).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -15,12 +17,99 @@ import numpy.typing as npt
 SECTORS = 8
 SECTOR_WIDTH = 2.0 * math.pi / SECTORS
 
-OBSTACLE, ROBOT = 0, SECTORS
-"""Input slots: obstacle[8] at 0..7, robot[8] at 8..15 (both tasks)."""
-COUNT = 2 * SECTORS
-"""Aggregation: the count sensor at slot 16 (17 inputs)."""
-STATION, ENERGY, CHARGING = 2 * SECTORS, 3 * SECTORS, 3 * SECTORS + 1
-"""Sharing: station[8] at 16..23, energy at 24, charging at 25 (26 inputs)."""
+
+@dataclass(frozen=True)
+class InputSlot:
+    """A named group of network inputs: a ring of 8 sector readings or a single value."""
+
+    name: str
+    width: int
+
+
+@dataclass(frozen=True)
+class WorldSpec:
+    """The simulator's contract with a task: what a world holds and what its robots' networks
+    read and drive. The simulators, the trace and replay's input names take the input layout
+    from here; the tasks (``swarmtai.tasks``) each hold one and add the scoring.
+
+    Every input is in [-1, 1] (docs/model.md, "Sensors"); the outputs are the left and right
+    wheel and the stop output (§3.1); ``energy`` turns on the energy model and the charging
+    station (§4.1). ``robots`` is the paper's swarm size, the default of placements.
+    """
+
+    name: str
+    robots: int
+    inputs: tuple[InputSlot, ...]
+    energy: bool = False
+    outputs: tuple[str, ...] = ("left", "right", "stop")
+
+    @property
+    def n_inputs(self) -> int:
+        return sum(slot.width for slot in self.inputs)
+
+    @property
+    def n_outputs(self) -> int:
+        return len(self.outputs)
+
+    def offset(self, name: str) -> int:
+        """The index of the first input of slot ``name``."""
+        start = 0
+        for slot in self.inputs:
+            if slot.name == name:
+                return start
+            start += slot.width
+        raise KeyError(f"{self.name} has no input slot {name!r}")
+
+    def input_names(self) -> list[str]:
+        """Every input's name in input order: ``obstacle_0 .. obstacle_7``, ..., ``energy``."""
+        return [
+            slot.name if slot.width == 1 else f"{slot.name}_{k}"
+            for slot in self.inputs
+            for k in range(slot.width)
+        ]
+
+    def with_robots(self, robots: int) -> WorldSpec:
+        return WorldSpec(self.name, robots, self.inputs, self.energy, self.outputs)
+
+
+RINGS = (InputSlot("obstacle", SECTORS), InputSlot("robot", SECTORS))
+AGGREGATION = WorldSpec("aggregation", 7, (*RINGS, InputSlot("count", 1)))
+"""Aggregation (§3.1): obstacle[8], robot[8], count; 7 robots, no energy (17 inputs)."""
+SHARING = WorldSpec(
+    "sharing",
+    5,
+    (*RINGS, InputSlot("station", SECTORS), InputSlot("energy", 1), InputSlot("charging", 1)),
+    energy=True,
+)
+"""Resource sharing (§4.1): obstacle[8], robot[8], station[8], energy, charging; 5 robots
+(26 inputs)."""
+
+OBSTACLE, ROBOT = SHARING.offset("obstacle"), SHARING.offset("robot")
+"""Input slots of the kernel (the same in both layouts): obstacle[8] at 0..7, robot[8] at 8..15."""
+COUNT = AGGREGATION.offset("count")
+"""Aggregation: the count sensor at slot 16."""
+STATION, ENERGY, CHARGING = (SHARING.offset(n) for n in ("station", "energy", "charging"))
+"""Sharing: station[8] at 16..23, energy at 24, charging at 25."""
+
+
+class HasWorldSpec(Protocol):
+    """Anything that holds a :class:`WorldSpec` (a task)."""
+
+    @property
+    def spec(self) -> WorldSpec: ...
+
+
+def world_spec(world: WorldSpec | HasWorldSpec) -> WorldSpec:
+    """The spec of ``world``, which the kernel must support: one of the two input layouts it
+    computes (:data:`AGGREGATION`, :data:`SHARING`), with any swarm size."""
+    spec = world if isinstance(world, WorldSpec) else world.spec
+    known = SHARING if spec.energy else AGGREGATION
+    if (spec.inputs, spec.outputs) != (known.inputs, known.outputs):
+        raise ValueError(
+            f"the simulators compute the inputs and outputs of aggregation or sharing, "
+            f"not those of {spec.name!r}"
+        )
+    return spec
 
 
 def ray_angles(n_rays: int) -> npt.NDArray[np.float64]:

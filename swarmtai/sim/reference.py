@@ -27,9 +27,9 @@ import numpy.typing as npt
 from swarmtai.neat.phenotype import Phenotype, activate
 from swarmtai.sim import layout
 from swarmtai.sim import result as rec
+from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult, Trace
-from swarmtai.tasks.base import Task
 
 INF = math.inf
 SMALL_TURN = 1e-4
@@ -113,8 +113,10 @@ def _ring(
 class _World:
     """One trial of one genome, stepped by :func:`simulate`."""
 
-    def __init__(self, task: Task, p: SimParams, phenotype: Phenotype, start: npt.NDArray) -> None:
-        self.task, self.p, self.net = task, p, phenotype
+    def __init__(
+        self, spec: WorldSpec, p: SimParams, phenotype: Phenotype, start: npt.NDArray
+    ) -> None:
+        self.spec, self.p, self.net = spec, p, phenotype
         self.n = start.shape[0]
         self.x, self.y, self.theta = (start[:, k].astype(np.float64).copy() for k in range(3))
         self.energy = np.full(self.n, p.energy_max)
@@ -153,7 +155,7 @@ class _World:
 
         inputs = _ring(x, y, th, self.angles["obstacle"], p.obstacle_range, p, obstacle)
         inputs += _ring(x, y, th, self.angles["robot"], p.robot_range, p, robot)
-        if not self.task.sharing:
+        if not self.spec.energy:
             near = sum(
                 1
                 for j in range(self.n)
@@ -214,7 +216,7 @@ class _World:
                     self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
         for r in range(n):
             self.theta[r] = proposed[r][2]
-        if self.task.sharing:
+        if self.spec.energy:
             self._energy(t, wheels, old_x, old_y)
         return inputs, outputs, wheels
 
@@ -289,7 +291,7 @@ class _World:
 
 
 def simulate(
-    task: Task,
+    world: WorldSpec | HasWorldSpec,
     params: SimParams,
     phenotypes: Sequence[Phenotype],
     poses: npt.NDArray[np.float64],
@@ -299,7 +301,7 @@ def simulate(
 ) -> SimResult:
     """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes, or
     (G, T, R, 3), each genome's own trials."""
-    p = params
+    p, spec = params, world_spec(world)
     steps = p.steps if steps is None else steps
     n_g = len(phenotypes)
     starts = layout.world_poses(poses, n_g)
@@ -312,22 +314,22 @@ def simulate(
     death = np.zeros((n_g, n_t, n_r), np.int32)
     samples = np.zeros((n_g, n_t, n_s, n_r, 2))
     stats = np.zeros((n_g, n_t, len(rec.STAT_NAMES)))
-    n_in = task.n_inputs
+    n_in = spec.n_inputs
     if trace:
         t_pose = np.zeros((n_g, n_t, steps + 1, n_r, 3), np.float32)
         t_energy = np.zeros((n_g, n_t, steps + 1, n_r))
         t_in = np.zeros((n_g, n_t, steps, n_r, n_in), np.float32)
-        t_out = np.zeros((n_g, n_t, steps, n_r, task.n_outputs), np.float32)
+        t_out = np.zeros((n_g, n_t, steps, n_r, spec.n_outputs), np.float32)
         t_charge = np.zeros((n_g, n_t, steps, n_r), np.int8)
     for g, net in enumerate(phenotypes):
         for trial in range(n_t):
-            w = _World(task, p, net, starts[g, trial])
+            w = _World(spec, p, net, starts[g, trial])
             if trace:
                 t_pose[g, trial, 0] = np.stack([w.x, w.y, w.theta], -1)
                 t_energy[g, trial, 0] = w.energy
             for t in range(steps):
                 inputs, outputs, wheels = w.step(t)
-                if task.sharing:
+                if spec.energy:
                     _record_sharing(stats[g, trial], w, wheels, p)
                 if (t + 1) % p.sample_every == 0:
                     samples[g, trial, (t + 1) // p.sample_every - 1] = np.stack([w.x, w.y], -1)
@@ -361,8 +363,8 @@ def _record_sharing(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimPa
 class ReferenceSimulator:
     """The reference simulator behind the same interface as the Taichi one."""
 
-    def __init__(self, task: Task, params: SimParams | None = None) -> None:
-        self.task = task
+    def __init__(self, world: WorldSpec | HasWorldSpec, params: SimParams | None = None) -> None:
+        self.spec = world_spec(world)
         self.params = params or SimParams()
 
     def run(
@@ -374,4 +376,4 @@ class ReferenceSimulator:
         trace: bool = False,
     ) -> SimResult:
         """Simulate every genome in every trial; see :func:`simulate`."""
-        return simulate(self.task, self.params, phenotypes, poses, steps=steps, trace=trace)
+        return simulate(self.spec, self.params, phenotypes, poses, steps=steps, trace=trace)

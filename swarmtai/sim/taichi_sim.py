@@ -1,7 +1,7 @@
 """The Taichi simulator: builds a batch's arrays, launches the step kernel, returns records.
 
 Buffers are allocated once at capacity and grown geometrically when a larger batch arrives, so a
-new generation of the same task reuses them; the kernel takes arrays as ndarrays and so is never
+new generation of the same world reuses them; the kernel takes arrays as ndarrays and so is never
 recompiled for a new batch or network size (docs/performance.md).
 
 Two layouts (``kernels/step.py``): on the CPU one launch runs all steps, parallel over worlds,
@@ -21,9 +21,9 @@ import numpy.typing as npt
 
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, layout
+from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
 from swarmtai.sim.params import COLLISIONS, KERNEL_PARAMS, SimParams
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
-from swarmtai.tasks.base import Task
 
 
 def pack_params(p: SimParams) -> npt.NDArray[np.float64]:
@@ -112,11 +112,12 @@ def _grow(have: int, need: int) -> int:
 
 
 class TaichiSimulator:
-    """Simulates batches of phenotypes on one task with the Taichi step kernel."""
+    """Simulates batches of phenotypes in one kind of world (a :class:`WorldSpec`, or a task
+    holding one) with the Taichi step kernel."""
 
     def __init__(
         self,
-        task: Task,
+        world: WorldSpec | HasWorldSpec,
         params: SimParams | None = None,
         arch: str = "cpu",
         *,
@@ -134,7 +135,7 @@ class TaichiSimulator:
         if layout not in ("auto", "world", "robot"):
             raise ValueError(f"unknown layout {layout!r}")
         self._step = step
-        self.task = task
+        self.spec = world_spec(world)
         self.params = params or SimParams()
         self.arch = arch
         self.layout = ("world" if arch == "cpu" else "robot") if layout == "auto" else layout
@@ -175,10 +176,10 @@ class TaichiSimulator:
         """Simulate every genome in every trial. ``poses`` is (T, R, 3), the same T trials for
         every genome, or (G, T, R, 3), each genome's own trials (see :func:`world_poses`)."""
         batch = phenotypes if isinstance(phenotypes, PhenotypeBatch) else flatten(phenotypes)
-        p, task = self.params, self.task
-        if batch.n_inputs != task.n_inputs or batch.n_outputs != task.n_outputs:
+        p, spec = self.params, self.spec
+        if batch.n_inputs != spec.n_inputs or batch.n_outputs != spec.n_outputs:
             raise ValueError(
-                f"{task.name} networks need {task.n_inputs} inputs and {task.n_outputs} outputs"
+                f"{spec.name} networks need {spec.n_inputs} inputs and {spec.n_outputs} outputs"
             )
         steps = p.steps if steps is None else steps
         n_g = batch.n_genomes
@@ -210,7 +211,7 @@ class TaichiSimulator:
             n_w,
             n_t,
             n_r,
-            task.n_inputs,
+            spec.n_inputs,
             p.sample_every,
             p.obstacle_rays,
             p.robot_rays,
@@ -243,7 +244,7 @@ class TaichiSimulator:
         kernel, k = self._step.run_step, self._step
 
         def launch(phase: int, t0: int, t1: int) -> None:
-            kernel(task.sharing, trace, phase, t0, t1, *scalars, *arrays)
+            kernel(spec.energy, trace, phase, t0, t1, *scalars, *arrays)
 
         if self.layout == "world":
             launch(k.WORLD, 0, steps)
@@ -275,13 +276,13 @@ class TaichiSimulator:
     def _trace_arrays(self, worlds: int, steps: int, robots: int, trace: bool) -> dict[str, Any]:
         """Fresh trace arrays (1-element stand-ins when not tracing, made once in __init__);
         inputs and outputs start as NaN, since dead robots never write them."""
-        task = self.task
+        spec = self.spec
         if trace:
             arrays: dict[str, npt.NDArray[Any]] = {
                 "pose": np.zeros((worlds, steps + 1, robots, 3), np.float32),
                 "energy": np.zeros((worlds, steps + 1, robots), np.float64),
-                "inputs": np.full((worlds, steps, robots, task.n_inputs), np.nan, np.float32),
-                "outputs": np.full((worlds, steps, robots, task.n_outputs), np.nan, np.float32),
+                "inputs": np.full((worlds, steps, robots, spec.n_inputs), np.nan, np.float32),
+                "outputs": np.full((worlds, steps, robots, spec.n_outputs), np.nan, np.float32),
                 "charging": np.zeros((worlds, steps, robots), np.int8),
             }
         else:

@@ -11,8 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.sim.layout import AGGREGATION, WorldSpec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
+from swarmtai.tasks.base import SpecTask
 
 
 def centre_distances(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -40,15 +42,16 @@ def cluster_counts(positions: npt.NDArray[np.float64], distance: float) -> npt.N
 
 
 @dataclass(frozen=True)
-class Aggregation:
-    """Aggregation (§3.1): 17 inputs (obstacle[8], robot[8], count), 3 outputs."""
+class Aggregation(SpecTask):
+    """Aggregation (§3.1): 7 robots; inputs obstacle[8], robot[8], count; 3 outputs."""
 
-    n_robots: int = 7
-    name: str = "aggregation"
-    n_inputs: int = 17
-    n_outputs: int = 3
-    sharing: bool = False
+    n_robots: int = AGGREGATION.robots
     behaviour_names: tuple[str, ...] = ("cm", "cl", "cmcl")
+
+    @property
+    def spec(self) -> WorldSpec:
+        """The world the simulators run for this task (swarmtai.sim.layout.AGGREGATION)."""
+        return AGGREGATION.with_robots(self.n_robots)
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
         """F_a = (1/N) sum_i (1 - |R_T - r_{i,T}| / d_max), Eq. 2 (§3.2). (G, T)."""

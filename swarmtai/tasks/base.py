@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.sim.layout import WorldSpec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
 
@@ -15,7 +17,12 @@ TRIAL_FITNESS_FLOOR = 1e-4
 
 
 class Task(Protocol):
-    """A task fixes the swarm's structure and turns simulation records into fitness/behaviours."""
+    """A task holds the world the simulators run (its :class:`WorldSpec`) and turns simulation
+    records into fitness and behaviours."""
+
+    @property
+    def spec(self) -> WorldSpec:
+        """The world: input slots, outputs, energy, swarm size (the simulators' contract)."""
 
     @property
     def name(self) -> str:
@@ -48,6 +55,32 @@ class Task(Protocol):
         self, result: SimResult, params: SimParams
     ) -> dict[str, npt.NDArray[np.float64]]:
         """Every behaviour characterisation of the task: name -> (G, D), mean over trials."""
+
+
+class SpecTask(ABC):
+    """The task properties that follow from its :class:`WorldSpec` (``spec``, which each task
+    defines)."""
+
+    @property
+    @abstractmethod
+    def spec(self) -> WorldSpec:
+        """The task's world."""
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def n_inputs(self) -> int:
+        return self.spec.n_inputs
+
+    @property
+    def n_outputs(self) -> int:
+        return self.spec.n_outputs
+
+    @property
+    def sharing(self) -> bool:
+        return self.spec.energy
 
 
 def harmonic_mean(trial_fitness: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:

@@ -12,8 +12,10 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.sim import result as rec
+from swarmtai.sim.layout import SHARING, WorldSpec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
+from swarmtai.tasks.base import SpecTask
 
 
 def _per_alive_step(result: SimResult, column: int) -> npt.NDArray[np.float64]:
@@ -24,16 +26,17 @@ def _per_alive_step(result: SimResult, column: int) -> npt.NDArray[np.float64]:
 
 
 @dataclass(frozen=True)
-class Sharing:
-    """Resource sharing (§4.1): 26 inputs (obstacle[8], robot[8], station[8], energy,
-    charging), 3 outputs."""
+class Sharing(SpecTask):
+    """Resource sharing (§4.1): 5 robots; inputs obstacle[8], robot[8], station[8], energy,
+    charging; 3 outputs; energy and the charging station."""
 
-    n_robots: int = 5
-    name: str = "sharing"
-    n_inputs: int = 26
-    n_outputs: int = 3
-    sharing: bool = True
+    n_robots: int = SHARING.robots
     behaviour_names: tuple[str, ...] = ("simple", "extra")
+
+    @property
+    def spec(self) -> WorldSpec:
+        """The world the simulators run for this task (swarmtai.sim.layout.SHARING)."""
+        return SHARING.with_robots(self.n_robots)
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:
         """F_s = 0.9 |a_T|/N + 0.1 sum_t sum_i e_{i,t} / (T N e_max), Eq. 6 (§4.2). (G, T)."""

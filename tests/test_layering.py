@@ -1,0 +1,63 @@
+"""The declared contracts between the packages: the simulator never imports the tasks, NEAT
+never imports the simulator, and the simulators take their world from a WorldSpec."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+from swarmtai.sim import layout
+from swarmtai.sim.layout import AGGREGATION, SHARING, InputSlot, WorldSpec, world_spec
+from swarmtai.tasks import get_task
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def imported_modules(folder: Path) -> set[str]:
+    names: set[str] = set()
+    for path in folder.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                names.add(node.module)
+            elif isinstance(node, ast.Import):
+                names.update(alias.name for alias in node.names)
+    return names
+
+
+@pytest.mark.parametrize(
+    ("folder", "banned"),
+    [
+        ("swarmtai/sim", ("swarmtai.tasks", "swarmtai.evaluation", "swarmtai.neat.genome")),
+        ("kernels", ("swarmtai.tasks",)),
+        ("swarmtai/neat", ("swarmtai.sim", "swarmtai.kernels", "swarmtai.tasks", "taichi")),
+        ("swarmtai/analysis", ("swarmtai.sim.taichi_sim", "swarmtai.kernels", "taichi")),
+    ],
+)
+def test_no_import_crosses_a_contract(folder: str, banned: tuple[str, ...]) -> None:
+    crossing = sorted(m for m in imported_modules(ROOT / folder) if m.startswith(banned))
+    assert crossing == []
+
+
+def test_the_tasks_hold_the_paper_input_layouts() -> None:
+    sharing, aggregation = get_task("sharing").spec, get_task("aggregation").spec
+    assert (sharing.n_inputs, sharing.n_outputs, sharing.energy, sharing.robots) == (26, 3, True, 5)
+    assert (aggregation.n_inputs, aggregation.energy, aggregation.robots) == (17, False, 7)
+    assert sharing.input_names()[:2] == ["obstacle_0", "obstacle_1"]
+    assert sharing.input_names()[16:] == [f"station_{k}" for k in range(8)] + ["energy", "charging"]
+    assert aggregation.input_names()[-1] == "count"
+    assert sharing.outputs == ("left", "right", "stop")
+    # the kernel's slot constants are the specs' offsets
+    assert (layout.OBSTACLE, layout.ROBOT, layout.COUNT) == (0, 8, 16)
+    assert (layout.STATION, layout.ENERGY, layout.CHARGING) == (16, 24, 25)
+    assert get_task("sharing", 20).spec == SHARING.with_robots(20)
+
+
+def test_a_world_the_kernel_does_not_compute_is_refused() -> None:
+    extra = WorldSpec("sharing+", 5, (*SHARING.inputs, InputSlot("clock", 1)), energy=True)
+    with pytest.raises(ValueError, match="not those of 'sharing\\+'"):
+        world_spec(extra)
+    assert world_spec(get_task("aggregation")) == AGGREGATION
+    with pytest.raises(KeyError, match="no input slot 'station'"):
+        AGGREGATION.offset("station")
