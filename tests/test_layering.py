@@ -61,3 +61,17 @@ def test_a_world_the_kernel_does_not_compute_is_refused() -> None:
     assert world_spec(get_task("aggregation")) == AGGREGATION
     with pytest.raises(KeyError, match="no input slot 'station'"):
         AGGREGATION.offset("station")
+
+
+def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) -> None:
+    """Swapping two arguments of the same type would compile and compute garbage; the front end
+    passes every argument by keyword from swarmtai.kernels.step.ARGUMENTS, and the kernel's
+    signature lists exactly those names, in that order."""
+    import inspect
+
+    from swarmtai.kernels import step
+
+    signature = inspect.signature(step.run_step._primal.func)
+    assert tuple(signature.parameters) == step.ARGUMENTS
+    assert step.ARGUMENTS[: len(step.CONTROL)] == ("sharing", "trace", "phase", "t0", "t1")
+    assert len(set(step.ARGUMENTS)) == len(step.ARGUMENTS)

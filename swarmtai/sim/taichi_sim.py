@@ -77,6 +77,23 @@ class _Buffers:
         self.sample = make((worlds, max(samples, 1), robots, 2), np.float32)
         self.stats = make((worlds, len(STAT_NAMES)), np.float64)
 
+    def state(self) -> dict[str, Any]:
+        """The state and record arrays under the kernel's argument names."""
+        return {
+            "pose": self.pose,
+            "energy": self.energy,
+            "death": self.death,
+            "values": self.values,
+            "scratch": self.scratch,
+            "world": self.world,
+            "grid_start": self.grid_start,
+            "grid_fill": self.grid_fill,
+            "grid_items": self.grid_items,
+            "grid_cell": self.grid_cell,
+            "samples": self.sample,
+            "stats": self.stats,
+        }
+
     def fits(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> bool:
         return (
             worlds <= self.worlds
@@ -191,60 +208,49 @@ class TaichiSimulator:
         if grid_n < 1:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
-        inputs: list[Any] = [
-            self._params,
-            self._rays,
-            np.ascontiguousarray(starts, np.float32),
-            batch.eval_start,
-            batch.order,
-            batch.bias,
-            batch.steepness,
-            batch.activation,
-            batch.conn_start,
-            (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
-            batch.conn_weight,
-        ]
+        inputs: dict[str, Any] = {
+            "params": self._params,
+            "rays": self._rays,
+            "init_pose": np.ascontiguousarray(starts, np.float32),
+            "eval_start": batch.eval_start,
+            "order": batch.order,
+            "bias": batch.bias,
+            "steep": batch.steepness,
+            "act": batch.activation,
+            "conn_start": batch.conn_start,
+            "conn_code": (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
+            "conn_w": batch.conn_weight,
+        }
         if self.device:
-            inputs = [_to_device(x) for x in inputs]
+            inputs = {name: _to_device(x) for name, x in inputs.items()}
         tr = self._trace_arrays(n_w, steps, n_r, trace) if trace else self._untraced
-        scalars = [
-            n_w,
-            n_t,
-            n_r,
-            spec.n_inputs,
-            p.sample_every,
-            p.obstacle_rays,
-            p.robot_rays,
-            p.station_rays,
-            2 * buf.nodes,
-            grid_n,
-            p.sensor_period,
-            COLLISIONS.index(p.collision),
-        ]
-        arrays = [
-            *inputs,
-            buf.pose,
-            buf.energy,
-            buf.death,
-            buf.values,
-            buf.scratch,
-            buf.world,
-            buf.grid_start,
-            buf.grid_fill,
-            buf.grid_items,
-            buf.grid_cell,
-            buf.sample,
-            buf.stats,
-            tr["pose"],
-            tr["energy"],
-            tr["inputs"],
-            tr["outputs"],
-            tr["charging"],
-        ]
+        scalars = {
+            "n_worlds": n_w,
+            "n_trials": n_t,
+            "n_robots": n_r,
+            "n_inputs": spec.n_inputs,
+            "sample_every": p.sample_every,
+            "n_obs_rays": p.obstacle_rays,
+            "n_rob_rays": p.robot_rays,
+            "n_sta_rays": p.station_rays,
+            "node_stride": 2 * buf.nodes,
+            "grid_n": grid_n,
+            "sensor_period": p.sensor_period,
+            "collision": COLLISIONS.index(p.collision),
+        }
+        arrays = {
+            **inputs,
+            **buf.state(),
+            "tr_pose": tr["pose"],
+            "tr_energy": tr["energy"],
+            "tr_in": tr["inputs"],
+            "tr_out": tr["outputs"],
+            "tr_charge": tr["charging"],
+        }
         kernel, k = self._step.run_step, self._step
 
         def launch(phase: int, t0: int, t1: int) -> None:
-            kernel(spec.energy, trace, phase, t0, t1, *scalars, *arrays)
+            kernel(sharing=spec.energy, trace=trace, phase=phase, t0=t0, t1=t1, **scalars, **arrays)
 
         if self.layout == "world":
             launch(k.WORLD, 0, steps)
