@@ -38,10 +38,27 @@ from collections import namedtuple
 import taichi as ti
 from swarmtai.kernels.geometry import PI, TWO_PI, arc_move, ray_disc, ray_walls, squash
 
-from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
+from swarmtai.sim import layout
+from swarmtai.sim.layout import (
+    CHARGING,
+    COUNT,
+    ENERGY,
+    POSE,
+    ROBOT,
+    SECTORS,
+    STATION,
+    STOP_THRESHOLD,
+)
 from swarmtai.sim.layout import OBSTACLE as OBS
 from swarmtai.sim.params import KERNEL_PARAMS
-from swarmtai.sim.result import ALIVE_DISTANCE, ALIVE_ENERGY, ALIVE_SPEED, ALIVE_STEPS, ENERGY_SUM
+from swarmtai.sim.result import (
+    ALIVE_DISTANCE,
+    ALIVE_ENERGY,
+    ALIVE_SPEED,
+    ALIVE_STEPS,
+    ENERGY_SUM,
+    STAT_NAMES,
+)
 
 f32, f64, i32 = ti.f32, ti.f64, ti.i32
 ND = ti.types.ndarray
@@ -82,6 +99,16 @@ WORLD, START, THINK, COLLIDE, SETTLE = range(5)
 STOP, SLIDE = range(2)
 
 N_OUT = 3
+"""Network outputs: left wheel, right wheel, stop (§3.1)."""
+N_STATS = len(STAT_NAMES)
+"""The per-world float64 statistics (swarmtai.sim.result)."""
+CULL_MARGIN = 1.0e-4
+"""Metres: a disc nearer than R + r + this is tested with every ray of the ring (_ring)."""
+BEARING_MARGIN = 1.0e-3
+"""Radians added to the half-width of the bearing window of rays that can hit a disc (_ring)."""
+
+_reading = ti.func(layout.reading)
+_wheel_speed = ti.func(layout.wheel_speed)
 
 CONTROL = ("sharing", "trace", "phase", "t0", "t1")
 """The kernel's first arguments: the compile-time variant (sharing, trace, phase) and the steps."""
@@ -142,7 +169,7 @@ def _ring(
     Every ray is radial (its line passes through the robot's centre) and the 8 n rays of a ring
     are evenly spaced, ray k at ``(k + 1/2) 2 pi / (8 n) - pi / 8``. A disc of radius R whose
     centre is d > R + r away can therefore only be hit by rays within asin(R / d) of its
-    bearing (and never from behind), so only those few rays are cast (with a 1e-3 rad margin;
+    bearing (and never from behind), so only those few rays are cast (with BEARING_MARGIN;
     the ray test itself decides): the readings are exactly those of casting every ray.
     """
     dx = cx - px
@@ -152,11 +179,11 @@ def _ring(
     n_total = SECTORS * n_rays
     k_lo = 0
     k_hi = n_total - 1
-    if d > big_r + rad + 1.0e-4:
+    if d > big_r + rad + CULL_MARGIN:
         spacing = TWO_PI / ti.cast(n_total, f32)
         first = 0.5 * spacing - PI / SECTORS
         bearing = ti.atan2(c * dy - s * dx, c * dx + s * dy)
-        window = ti.asin(ti.min(big_r / d, 1.0)) + 1.0e-3
+        window = ti.asin(ti.min(big_r / d, 1.0)) + BEARING_MARGIN
         k_lo = ti.cast(ti.ceil((bearing - window - first) / spacing), i32)
         k_hi = ti.cast(ti.floor((bearing + window - first) / spacing), i32)
     for kk in range(k_lo, k_hi + 1):
@@ -210,17 +237,17 @@ def _neighbour_cells(A: ti.template(), C: ti.template(), w: i32, r: i32):
 def _start(A: ti.template(), C: ti.template(), w: i32, trace: ti.template()):
     """The start state of world ``w`` (its own start poses, full energy, zero network state)."""
     for r in range(C.n_robots):
-        for k in ti.static(range(3)):
+        for k in ti.static(range(POSE)):
             A.pose[w, r, k] = A.init_pose[w, r, k]
         A.energy[w, r] = C.emax
         A.death[w, r] = -1
         for i in range(C.node_stride):
             A.values[(w * C.n_robots + r) * C.node_stride + i] = 0.0
         if ti.static(trace):
-            for k in ti.static(range(3)):
+            for k in ti.static(range(POSE)):
                 A.tr_pose[w, 0, r, k] = A.pose[w, r, k]
             A.tr_energy[w, 0, r] = C.emax
-    for k in ti.static(range(5)):
+    for k in ti.static(range(N_STATS)):
         A.stats[w, k] = 0.0
     A.world[w, W_OWNER] = -1.0
     A.world[w, W_ANCHOR_X] = 0.0
@@ -286,19 +313,19 @@ def _sense(
                             C.rad_sq,
                         )
     for k in ti.static(range(SECTORS)):
-        A.values[me + 2 * (OBS + k)] = 2.0 * obs[k] / C.obs_range - 1.0
-        A.values[me + 2 * (ROBOT + k)] = 2.0 * rob[k] / C.rob_range - 1.0
+        A.values[me + 2 * (OBS + k)] = _reading(obs[k], C.obs_range)
+        A.values[me + 2 * (ROBOT + k)] = _reading(rob[k], C.rob_range)
     if ti.static(sharing):
         sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
         if px * px + py * py < C.sta_reach * C.sta_reach:
             _ring(sta, A.rays, C.sta_ray0, C.n_sta_rays, c, s, px, py, C.rad, 0.0, 0.0, C.sta_sq)
         for k in ti.static(range(SECTORS)):
-            A.values[me + 2 * (STATION + k)] = 2.0 * sta[k] / C.sta_range - 1.0
-        A.values[me + 2 * ENERGY] = ti.cast(2.0 * A.energy[w, r] / C.emax - 1.0, f32)
+            A.values[me + 2 * (STATION + k)] = _reading(sta[k], C.sta_range)
+        A.values[me + 2 * ENERGY] = ti.cast(_reading(A.energy[w, r], C.emax), f32)
         charging = ti.cast(A.world[w, W_OWNER], i32) == r
         A.values[me + 2 * CHARGING] = 1.0 if charging else -1.0
     else:
-        A.values[me + 2 * COUNT] = 2.0 * ti.cast(near, f32) / ti.cast(C.n_robots - 1, f32) - 1.0
+        A.values[me + 2 * COUNT] = _reading(ti.cast(near, f32), ti.cast(C.n_robots - 1, f32))
 
 
 @ti.func
@@ -349,9 +376,9 @@ def _think(
         o0 = A.values[me + 2 * C.n_inputs]
         o1 = A.values[me + 2 * (C.n_inputs + 1)]
         o2 = A.values[me + 2 * (C.n_inputs + 2)]
-        if o2 <= 0.5:
-            vl = (2.0 * o0 - 1.0) * C.vmax
-            vr = (2.0 * o1 - 1.0) * C.vmax
+        if o2 <= STOP_THRESHOLD:
+            vl = _wheel_speed(o0, C.vmax)
+            vr = _wheel_speed(o1, C.vmax)
         if ti.static(trace):
             for i in range(C.n_inputs):
                 A.tr_in[w, t, r, i] = A.values[me + 2 * i]
@@ -482,7 +509,7 @@ def _settle(
     """Steps 4-6 of world ``w`` after every robot's collision check: apply the moves, then
     (sharing) the station, energy and deaths, and record."""
     for r in range(C.n_robots):
-        if A.scratch[w, r, S_OK] > 0.5:
+        if A.scratch[w, r, S_OK] != 0.0:  # the move is allowed (written as 0.0 or 1.0)
             A.pose[w, r, 0] = A.scratch[w, r, S_QX]
             A.pose[w, r, 1] = A.scratch[w, r, S_QY]
         A.pose[w, r, 2] = A.scratch[w, r, S_QTH]
@@ -555,7 +582,7 @@ def _settle(
             A.samples[w, i_s, r, 1] = A.pose[w, r, 1]
     if ti.static(trace):
         for r in range(C.n_robots):
-            for k in ti.static(range(3)):
+            for k in ti.static(range(POSE)):
                 A.tr_pose[w, t + 1, r, k] = A.pose[w, r, k]
             A.tr_energy[w, t + 1, r] = A.energy[w, r]
             A.tr_charge[w, t, r] = ti.cast(1 if owner == r else 0, ti.i8)

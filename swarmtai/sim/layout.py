@@ -135,3 +135,22 @@ def world_poses(poses: npt.NDArray[np.float64], n_genomes: int) -> npt.NDArray[n
         f"poses must be (trials, robots, 3) or ({n_genomes}, trials, robots, 3), "
         f"got shape {poses.shape}"
     )
+
+
+STOP_THRESHOLD = 0.5
+"""A stop output o2 above this stops both wheels (§3.1)."""
+POSE = 3
+"""A pose is (x, y, theta)."""
+
+
+def reading(value, full):
+    """A sensor reading in [-1, 1]: ``2 value / full - 1`` (docs/model.md, "Sensors"): a ray
+    distance over the ring's range (1: nothing within range), the number of robots within the
+    count range over N - 1, the energy over E_max. Both simulators use this one definition (the
+    kernel as a ``ti.func``), so it takes no annotations Taichi would read as types."""
+    return 2.0 * value / full - 1.0
+
+
+def wheel_speed(output, vmax):
+    """The wheel speed an output o in [0, 1] commands: ``(2 o - 1) vmax`` (§3.1)."""
+    return (2.0 * output - 1.0) * vmax

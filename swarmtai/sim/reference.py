@@ -106,7 +106,7 @@ def _ring(
             ux, uy = math.cos(theta + a), math.sin(theta + a)
             ox, oy = x + p.robot_radius * ux, y + p.robot_radius * uy
             d = min(d, hit(ox, oy, ux, uy))  # type: ignore[operator]
-        readings.append(2.0 * d / reach - 1.0)
+        readings.append(layout.reading(d, reach))
     return readings
 
 
@@ -161,14 +161,14 @@ class _World:
                 for j in range(self.n)
                 if j != r and math.hypot(self.x[j] - x, self.y[j] - y) < p.count_range
             )
-            inputs.append(2.0 * near / (self.n - 1) - 1.0)
+            inputs.append(layout.reading(near, self.n - 1))
             return inputs
 
         def station(ox: float, oy: float, ux: float, uy: float) -> float:
             return ray_disc(ox, oy, ux, uy, 0.0, 0.0, p.station_radius)
 
         inputs += _ring(x, y, th, self.angles["station"], p.station_range, p, station)
-        inputs.append(2.0 * self.energy[r] / p.energy_max - 1.0)
+        inputs.append(layout.reading(self.energy[r], p.energy_max))
         inputs.append(1.0 if self.owner == r else -1.0)
         return inputs
 
@@ -185,8 +185,8 @@ class _World:
             inputs[r] = self.readings[r]
             self.memory[r] = activate(self.net, inputs[r], self.memory[r])
             outputs[r] = self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
-            if outputs[r, 2] <= 0.5:  # o2 > 0.5 stops both wheels (§3.1)
-                wheels[r] = (2.0 * outputs[r, :2] - 1.0) * p.max_speed
+            if outputs[r, 2] <= layout.STOP_THRESHOLD:  # a larger o2 stops both wheels (§3.1)
+                wheels[r] = layout.wheel_speed(outputs[r, :2], p.max_speed)
         proposed = [
             arc_move(self.x[r], self.y[r], self.theta[r], wheels[r, 0], wheels[r, 1], p)
             for r in range(n)
