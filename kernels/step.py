@@ -1,22 +1,28 @@
-"""The fused step of the swarm simulator, in two layouts sharing one body.
+"""The fused step of the swarm simulator, in two layouts composing the same model functions.
 
-The per-robot and per-world work of a step (docs/model.md, mirrored by
-:mod:`swarmtai.sim.reference`) is written once, as ``ti.func`` bodies:
+One step of one world, as docs/model.md numbers it and :mod:`swarmtai.sim.reference` mirrors
+it, each step a ``ti.func`` with its rule in its docstring:
 
 1. sense (:func:`_sense`): ray-cast proximity rings, count / station / energy / charging inputs,
    on every ``sensor_period``-th step (the original's 5 Hz sensors); in between every input
    holds its last reading (:func:`_hold_inputs`);
-2. network (:func:`_think`): nodes in topological order, each ``act(k * (b + sum w x))`` with
+2. network (:func:`_network`): nodes in topological order, each ``act(k * (b + sum w x))`` with
    its steepness k, recurrent links read the previous step (docs/evolution.md). Node values are
-   flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this
-   step's and the previous step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity``
-   (parity = step % 2), and a link's code ``2 * src + recurrent`` selects its slot by XOR;
-3. act (:func:`_think`): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; ``o2 > 0.5``
-   stops both wheels; the exact arc move is proposed;
-4. collide: the simultaneous stop rule (:func:`_collide`) or the sequential slide rule
-   (:func:`_slide`, the original's Simbad response at its mean factors); apply;
-5. settle (:func:`_settle`, sharing): station claim/keep/release, drain, charge, death;
-   statistics in float64, 5 s position samples, optional full trace.
+   flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this step's and the previous
+   step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity`` (parity = step % 2), and a
+   link's code ``2 * src + recurrent`` selects its slot by XOR;
+3. actuate (:func:`_actuate`): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
+   output above STOP_THRESHOLD stops both wheels;
+4. propose move (:func:`_propose_move`): the exact arc of the differential drive;
+5. collide: the simultaneous stop rule (:func:`_collide`) or the sequential slide rule
+   (:func:`_slide`, the original's Simbad response at its mean factors);
+6. apply (:func:`_apply`);
+7. station (:func:`_station`, sharing): claim, keep or release;
+8. energy (:func:`_energy`, sharing): drain, charge, death;
+9. record (:func:`_record`): float64 statistics, 5 s position samples, the optional trace.
+
+Steps 1-4 are one robot's (:func:`_control`), 6-9 one world's (:func:`_finish_step`, which
+then rebuilds the neighbour grid for the next step).
 
 Two layouts drive these bodies (the compile-time ``phase`` argument of :func:`run_step`):
 
@@ -337,7 +343,48 @@ def _hold_inputs(A: ti.template(), C: ti.template(), base: i32, cur: i32):
 
 
 @ti.func
-def _think(
+def _network(A: ti.template(), C: ti.template(), g: i32, base: i32, me: i32, cur: i32):
+    """Step 2, network: genome ``g``'s nodes in topological order, each
+    ``act(k (b + sum w x))`` with its steepness k (docs/evolution.md). A link's code is
+    ``2 src + recurrent``, so it reads slot ``base + code ^ cur``: this step's value of its
+    source, or (recurrent) the previous step's."""
+    for e in range(A.eval_start[g], A.eval_start[g + 1]):
+        total = A.bias[e]
+        for q in range(A.conn_start[e], A.conn_start[e + 1]):
+            total = total + A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
+        A.values[me + 2 * A.order[e]] = squash(A.act[e], A.steep[e] * total)
+
+
+@ti.func
+def _actuate(A: ti.template(), C: ti.template(), me: i32):
+    """Step 3, actuate (§3.1): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
+    output ``o2`` above STOP_THRESHOLD sets both to 0. Returns (vl, vr)."""
+    vl = ti.cast(0.0, f32)
+    vr = ti.cast(0.0, f32)
+    if A.values[me + 2 * (C.n_inputs + 2)] <= STOP_THRESHOLD:
+        vl = _wheel_speed(A.values[me + 2 * C.n_inputs], C.vmax)
+        vr = _wheel_speed(A.values[me + 2 * (C.n_inputs + 1)], C.vmax)
+    return vl, vr
+
+
+@ti.func
+def _propose_move(
+    A: ti.template(), C: ti.template(), w: i32, r: i32, px: f32, py: f32, th: f32, vl: f32, vr: f32
+):
+    """Step 4, propose move: the exact arc of the differential drive (docs/model.md), kept in
+    the scratch slots with the wheel speeds and the start position until collide and apply."""
+    qx, qy, qth = arc_move(px, py, th, vl, vr, C.wheel_base, C.dt)
+    A.scratch[w, r, S_OLDX] = px
+    A.scratch[w, r, S_OLDY] = py
+    A.scratch[w, r, S_VL] = vl
+    A.scratch[w, r, S_VR] = vr
+    A.scratch[w, r, S_QX] = qx
+    A.scratch[w, r, S_QY] = qy
+    A.scratch[w, r, S_QTH] = qth
+
+
+@ti.func
+def _control(
     A: ti.template(),
     C: ti.template(),
     w: i32,
@@ -346,16 +393,13 @@ def _think(
     sharing: ti.template(),
     trace: ti.template(),
 ):
-    """Steps 1-3 for robot ``r`` of world ``w`` at step ``t``: sense (from the poses at the
-    start of the step, on every ``sensor_period``-th step; otherwise hold the last readings),
-    run the network, set the wheels and propose the move."""
-    g = w // C.n_trials
+    """Steps 1-4 for robot ``r`` of world ``w`` at step ``t``: sense (on every
+    ``sensor_period``-th step, from the poses at the start of the step; otherwise hold the last
+    readings), network, actuate, propose move. A dead robot proposes to stay."""
     cur = t % 2
     px = A.pose[w, r, 0]
     py = A.pose[w, r, 1]
     th = A.pose[w, r, 2]
-    A.scratch[w, r, S_OLDX] = px
-    A.scratch[w, r, S_OLDY] = py
     vl = ti.cast(0.0, f32)
     vr = ti.cast(0.0, f32)
     if A.death[w, r] < 0:
@@ -365,31 +409,16 @@ def _think(
             _sense(A, C, w, r, px, py, ti.cos(th), ti.sin(th), me, sharing)
         else:
             _hold_inputs(A, C, base, cur)
-        # network (§5): topological order; a link's code is 2 * src + recurrent, so it reads
-        # slot base + code ^ cur: this step's value, or the previous one's
-        for e in range(A.eval_start[g], A.eval_start[g + 1]):
-            total = A.bias[e]
-            for q in range(A.conn_start[e], A.conn_start[e + 1]):
-                total = total + A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
-            A.values[me + 2 * A.order[e]] = squash(A.act[e], A.steep[e] * total)
-        # actuators (§3.1)
-        o0 = A.values[me + 2 * C.n_inputs]
-        o1 = A.values[me + 2 * (C.n_inputs + 1)]
-        o2 = A.values[me + 2 * (C.n_inputs + 2)]
-        if o2 <= STOP_THRESHOLD:
-            vl = _wheel_speed(o0, C.vmax)
-            vr = _wheel_speed(o1, C.vmax)
+        _network(A, C, w // C.n_trials, base, me, cur)
+        left, right = _actuate(A, C, me)
+        vl = left
+        vr = right
         if ti.static(trace):
             for i in range(C.n_inputs):
                 A.tr_in[w, t, r, i] = A.values[me + 2 * i]
             for i in ti.static(range(N_OUT)):
                 A.tr_out[w, t, r, i] = A.values[me + 2 * (C.n_inputs + i)]
-    qx, qy, qth = arc_move(px, py, th, vl, vr, C.wheel_base, C.dt)
-    A.scratch[w, r, S_VL] = vl
-    A.scratch[w, r, S_VR] = vr
-    A.scratch[w, r, S_QX] = qx
-    A.scratch[w, r, S_QY] = qy
-    A.scratch[w, r, S_QTH] = qth
+    _propose_move(A, C, w, r, px, py, th, vl, vr)
 
 
 @ti.func
@@ -503,68 +532,104 @@ def _slide(A: ti.template(), C: ti.template(), w: i32):
 
 
 @ti.func
-def _settle(
-    A: ti.template(), C: ti.template(), w: i32, t: i32, sharing: ti.template(), trace: ti.template()
-):
-    """Steps 4-6 of world ``w`` after every robot's collision check: apply the moves, then
-    (sharing) the station, energy and deaths, and record."""
+def _apply(A: ti.template(), C: ti.template(), w: i32):
+    """Step 6, apply: every accepted move takes effect; every robot takes its new heading."""
     for r in range(C.n_robots):
         if A.scratch[w, r, S_OK] != 0.0:  # the move is allowed (written as 0.0 or 1.0)
             A.pose[w, r, 0] = A.scratch[w, r, S_QX]
             A.pose[w, r, 1] = A.scratch[w, r, S_QY]
         A.pose[w, r, 2] = A.scratch[w, r, S_QTH]
+
+
+@ti.func
+def _station(A: ti.template(), C: ti.template(), w: i32) -> i32:
+    """Step 7, station (§4.1; docs/model.md): the owner keeps the station while it is alive,
+    within ``charge_distance`` of its centre and within ``charge_tolerance`` of where it began
+    charging; otherwise it is released. A free station is claimed by the lowest-index living
+    robot (not the one just released) that moved less than the tolerance this step and is
+    within the charging distance. Stores the anchor; returns the owner (-1: free)."""
     owner = ti.cast(A.world[w, W_OWNER], i32)
+    anchor_x = ti.cast(A.world[w, W_ANCHOR_X], f32)
+    anchor_y = ti.cast(A.world[w, W_ANCHOR_Y], f32)
+    released = -1
+    if owner >= 0:
+        ox = A.pose[w, owner, 0]
+        oy = A.pose[w, owner, 1]
+        on_station = ox * ox + oy * oy <= C.charge_sq
+        moved = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
+        if not (A.death[w, owner] < 0 and on_station and moved <= C.tol_sq):
+            released = owner
+            owner = -1
+    if owner < 0:
+        for r in range(C.n_robots):
+            if owner < 0 and r != released and A.death[w, r] < 0:
+                x = A.pose[w, r, 0]
+                y = A.pose[w, r, 1]
+                mx = x - A.scratch[w, r, S_OLDX]
+                my = y - A.scratch[w, r, S_OLDY]
+                if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.charge_sq:
+                    owner = r
+                    anchor_x = x
+                    anchor_y = y
+    A.world[w, W_ANCHOR_X] = ti.cast(anchor_x, f64)
+    A.world[w, W_ANCHOR_Y] = ti.cast(anchor_y, f64)
+    return owner
+
+
+@ti.func
+def _energy(A: ti.template(), C: ti.template(), w: i32, t: i32, owner: i32) -> i32:
+    """Step 8, energy (§4.1), in float64: every living robot drains ``drain_idle`` plus
+    ``drain_motor`` times its mean absolute wheel speed over vmax, per second; the owner charges
+    ``charge_rate`` per second; capped at E_max. A robot at 0 dies at step t + 1 and, if it
+    owned the station, frees it. Stores and returns the owner."""
+    for r in range(C.n_robots):
+        if A.death[w, r] < 0:
+            vl64 = ti.cast(A.scratch[w, r, S_VL], f64)
+            vr64 = ti.cast(A.scratch[w, r, S_VR], f64)
+            speeds = (ti.abs(vl64) + ti.abs(vr64)) / (2.0 * C.vmax64)
+            e_new = A.energy[w, r] - (C.drain_idle + C.drain_motor * speeds) * C.dt64
+            if owner == r:
+                e_new = e_new + C.charge_gain
+            e_new = ti.min(e_new, C.emax)
+            if e_new <= 0.0:
+                e_new = 0.0
+                A.death[w, r] = t + 1
+                if owner == r:
+                    owner = -1
+            A.energy[w, r] = e_new
+    A.world[w, W_OWNER] = ti.cast(owner, f64)
+    return owner
+
+
+@ti.func
+def _record(
+    A: ti.template(),
+    C: ti.template(),
+    w: i32,
+    t: i32,
+    owner: i32,
+    sharing: ti.template(),
+    trace: ti.template(),
+):
+    """Step 9, record: (sharing) the step's float64 statistics of F_s, b_simple and b_extra
+    (Eq. 6-8: the energy sum with dead robots at 0; over the living robots, when there are any,
+    the mean energy, speed and distance to the station); every ``sample_every`` steps the
+    positions (aggregation's behaviours, Eq. 2-5); with ``trace`` the full state."""
     if ti.static(sharing):
-        # ---- 5: station, charging, drain, death (§4.1)
-        anchor_x = ti.cast(A.world[w, W_ANCHOR_X], f32)
-        anchor_y = ti.cast(A.world[w, W_ANCHOR_Y], f32)
-        released = -1
-        if owner >= 0:
-            ox = A.pose[w, owner, 0]
-            oy = A.pose[w, owner, 1]
-            on_station = ox * ox + oy * oy <= C.charge_sq
-            moved = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
-            if not (A.death[w, owner] < 0 and on_station and moved <= C.tol_sq):
-                released = owner
-                owner = -1
-        if owner < 0:
-            for r in range(C.n_robots):
-                if owner < 0 and r != released and A.death[w, r] < 0:
-                    x = A.pose[w, r, 0]
-                    y = A.pose[w, r, 1]
-                    mx = x - A.scratch[w, r, S_OLDX]
-                    my = y - A.scratch[w, r, S_OLDY]
-                    if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.charge_sq:
-                        owner = r
-                        anchor_x = x
-                        anchor_y = y
         n_alive = 0
         step_energy = ti.cast(0.0, f64)
         step_speed = ti.cast(0.0, f64)
         step_dist = ti.cast(0.0, f64)
         for r in range(C.n_robots):
             if A.death[w, r] < 0:
+                n_alive += 1
                 vl64 = ti.cast(A.scratch[w, r, S_VL], f64)
                 vr64 = ti.cast(A.scratch[w, r, S_VR], f64)
-                speeds = (ti.abs(vl64) + ti.abs(vr64)) / (2.0 * C.vmax64)
-                e_new = A.energy[w, r] - (C.drain_idle + C.drain_motor * speeds) * C.dt64
-                if owner == r:
-                    e_new = e_new + C.charge_gain
-                e_new = ti.min(e_new, C.emax)
-                if e_new <= 0.0:
-                    e_new = 0.0
-                    A.death[w, r] = t + 1
-                    if owner == r:
-                        owner = -1
-                else:
-                    n_alive += 1
-                    x = ti.cast(A.pose[w, r, 0], f64)
-                    y = ti.cast(A.pose[w, r, 1], f64)
-                    step_energy = step_energy + e_new
-                    step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64)) / C.vmax64
-                    step_dist = step_dist + ti.sqrt(x * x + y * y)
-                A.energy[w, r] = e_new
-        # ---- 6: statistics (Eq. 6-8); dead robots hold 0 energy
+                x = ti.cast(A.pose[w, r, 0], f64)
+                y = ti.cast(A.pose[w, r, 1], f64)
+                step_energy = step_energy + A.energy[w, r]
+                step_speed = step_speed + ti.abs(0.5 * (vl64 + vr64)) / C.vmax64
+                step_dist = step_dist + ti.sqrt(x * x + y * y)
         A.stats[w, ENERGY_SUM] = A.stats[w, ENERGY_SUM] + step_energy
         if n_alive > 0:
             inv = 1.0 / ti.cast(n_alive, f64)
@@ -572,9 +637,6 @@ def _settle(
             A.stats[w, ALIVE_ENERGY] = A.stats[w, ALIVE_ENERGY] + step_energy * inv
             A.stats[w, ALIVE_SPEED] = A.stats[w, ALIVE_SPEED] + step_speed * inv
             A.stats[w, ALIVE_DISTANCE] = A.stats[w, ALIVE_DISTANCE] + step_dist * inv
-        A.world[w, W_OWNER] = ti.cast(owner, f64)
-        A.world[w, W_ANCHOR_X] = ti.cast(anchor_x, f64)
-        A.world[w, W_ANCHOR_Y] = ti.cast(anchor_y, f64)
     if (t + 1) % C.sample_every == 0:
         i_s = (t + 1) // C.sample_every - 1
         for r in range(C.n_robots):
@@ -586,6 +648,27 @@ def _settle(
                 A.tr_pose[w, t + 1, r, k] = A.pose[w, r, k]
             A.tr_energy[w, t + 1, r] = A.energy[w, r]
             A.tr_charge[w, t, r] = ti.cast(1 if owner == r else 0, ti.i8)
+
+
+@ti.func
+def _finish_step(
+    A: ti.template(),
+    C: ti.template(),
+    w: i32,
+    t: i32,
+    sharing: ti.template(),
+    trace: ti.template(),
+):
+    """Steps 6-9 of world ``w``, once every robot's move is decided: apply, station, energy
+    (sharing), record; then the neighbour grid is rebuilt for the next step."""
+    _apply(A, C, w)
+    owner = -1
+    if ti.static(sharing):
+        owner = _station(A, C, w)
+        owner = _energy(A, C, w, t, owner)
+    _record(A, C, w, t, owner, sharing, trace)
+    if C.grid_n > 1:  # with one cell the list never changes
+        _build_grid(A, C, w)
 
 
 @ti.kernel
@@ -755,22 +838,20 @@ def run_step(
             if t0 == 0:
                 _start(A, C, w, trace)
             for t in range(t0, t1):
-                if grid_n > 1 and t > 0:  # with one cell the list never changes
-                    _build_grid(A, C, w)
                 for r in range(n_robots):
-                    _think(A, C, w, r, t, sharing, trace)
+                    _control(A, C, w, r, t, sharing, trace)
                 if collision == STOP:
                     for r in range(n_robots):
                         _collide(A, C, w, r)
                 else:
                     _slide(A, C, w)
-                _settle(A, C, w, t, sharing, trace)
+                _finish_step(A, C, w, t, sharing, trace)
     if ti.static(phase == START):
         for w in range(n_worlds):
             _start(A, C, w, trace)
     if ti.static(phase == THINK):
         for i in range(n_worlds * n_robots):
-            _think(A, C, i // n_robots, i % n_robots, t0, sharing, trace)
+            _control(A, C, i // n_robots, i % n_robots, t0, sharing, trace)
     if ti.static(phase == COLLIDE):
         for i in range(n_worlds * n_robots):
             if collision == STOP:
@@ -779,9 +860,7 @@ def run_step(
                 _slide(A, C, i // n_robots)
     if ti.static(phase == SETTLE):
         for w in range(n_worlds):
-            _settle(A, C, w, t0, sharing, trace)
-            if grid_n > 1:
-                _build_grid(A, C, w)  # for the next step
+            _finish_step(A, C, w, t0, sharing, trace)
 
 
 __all__ = [

@@ -4,16 +4,22 @@ It runs one world at a time, one robot at a time, in float64, and returns the sa
 :class:`~swarmtai.sim.result.SimResult` as the Taichi kernels. The tests compare the two; the
 benchmark uses it as the baseline.
 
-One step of one world:
+One step of one world, numbered and named as in docs/model.md and the kernel
+(``kernels/step.py``):
 
-1. every living robot senses (from the poses at the start of the step) on every
-   ``sensor_period``-th step, and holds its last readings in between; it runs its network;
-2. actuators: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``, both 0 when ``o2 > 0.5``;
-3. every robot proposes its differential-drive move (exact arc);
-4. a proposal is accepted only if it overlaps no wall and neither the previous nor the proposed
-   position of any other robot; otherwise the robot keeps its position (its heading still turns);
-5. sharing: the station is claimed, kept or released, energy is drained and charged, robots die;
-6. the step's statistics are recorded.
+1. ``sense``: every living robot senses (from the poses at the start of the step) on every
+   ``sensor_period``-th step, and holds its last readings in between;
+2. ``network``: its network runs once;
+3. ``actuate``: ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``, both 0 when the stop output
+   is above STOP_THRESHOLD;
+4. ``propose_move``: every robot proposes its differential-drive move (exact arc);
+5. ``collide``: the stop rule accepts a proposal only if it overlaps no wall and neither the
+   previous nor the proposed position of any other robot (the robot keeps its position, its
+   heading still turns); or the sequential ``slide`` rule;
+6. ``apply``: accepted moves and every new heading take effect;
+7. ``station`` (sharing): the station is claimed, kept or released;
+8. ``energy`` (sharing): energy is drained and charged, robots die;
+9. ``record`` (in :func:`simulate`): the step's statistics, samples and trace.
 """
 
 from __future__ import annotations
@@ -173,24 +179,49 @@ class _World:
         return inputs
 
     def step(self, t: int) -> tuple[npt.NDArray, npt.NDArray, npt.NDArray]:
-        """Advance one step; return (inputs, outputs, wheels), NaN rows for dead robots."""
+        """Steps 1-8; return (inputs, outputs, wheels), NaN rows for dead robots."""
         p, n = self.p, self.n
         inputs = np.full((n, self.net.n_inputs), np.nan)
         outputs = np.full((n, self.net.n_outputs), np.nan)
         wheels = np.zeros((n, 2))
-        sensing = t % p.sensor_period == 0
         for r in np.flatnonzero(self.alive).tolist():
-            if sensing:
+            if t % p.sensor_period == 0:  # 1. sense, else hold the last readings
                 self.readings[r] = self.sense(r)
             inputs[r] = self.readings[r]
-            self.memory[r] = activate(self.net, inputs[r], self.memory[r])
-            outputs[r] = self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
-            if outputs[r, 2] <= layout.STOP_THRESHOLD:  # a larger o2 stops both wheels (§3.1)
-                wheels[r] = layout.wheel_speed(outputs[r, :2], p.max_speed)
-        proposed = [
-            arc_move(self.x[r], self.y[r], self.theta[r], wheels[r, 0], wheels[r, 1], p)
-            for r in range(n)
-        ]
+            outputs[r] = self.network(r, inputs[r])  # 2.
+            wheels[r] = self.actuate(outputs[r])  # 3.
+        proposed = [self.propose_move(r, wheels[r]) for r in range(n)]  # 4.
+        old_x, old_y = self.x.copy(), self.y.copy()
+        if p.collision == "slide":  # 5. (the slide rule moves the robots itself)
+            self._slide(proposed)
+        else:
+            self.apply(proposed, self.collide(proposed))  # 5., 6.
+        for r in range(n):
+            self.theta[r] = proposed[r][2]
+        if self.spec.energy:
+            self.station(old_x, old_y)  # 7.
+            self.energy_step(t, wheels)  # 8.
+        return inputs, outputs, wheels
+
+    def network(self, r: int, inputs: npt.NDArray) -> npt.NDArray:
+        """Step 2: robot ``r``'s network, once; returns its outputs."""
+        self.memory[r] = activate(self.net, inputs, self.memory[r])
+        return self.memory[r][self.net.n_inputs : self.net.n_inputs + self.net.n_outputs]
+
+    def actuate(self, outputs: npt.NDArray) -> npt.NDArray:
+        """Step 3 (§3.1): the wheel speeds; a stop output above STOP_THRESHOLD stops both."""
+        if outputs[2] > layout.STOP_THRESHOLD:
+            return np.zeros(2)
+        return layout.wheel_speed(outputs[:2], self.p.max_speed)
+
+    def propose_move(self, r: int, wheels: npt.NDArray) -> tuple[float, float, float]:
+        """Step 4: robot ``r``'s exact-arc move."""
+        return arc_move(self.x[r], self.y[r], self.theta[r], wheels[0], wheels[1], self.p)
+
+    def collide(self, proposed: list[tuple[float, float, float]]) -> list[bool]:
+        """Step 5, the stop rule: which proposals overlap no wall and neither the previous nor
+        the proposed position of any other robot."""
+        p, n = self.p, self.n
         limit, two_r_sq = p.arena_half - p.robot_radius, (2.0 * p.robot_radius) ** 2
 
         def free(r: int) -> bool:
@@ -206,19 +237,13 @@ class _World:
                     return False
             return True
 
-        old_x, old_y = self.x.copy(), self.y.copy()
-        if p.collision == "slide":
-            self._slide(proposed)
-        else:
-            accepted = [free(r) for r in range(n)]
-            for r in range(n):
-                if accepted[r]:
-                    self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
-        for r in range(n):
-            self.theta[r] = proposed[r][2]
-        if self.spec.energy:
-            self._energy(t, wheels, old_x, old_y)
-        return inputs, outputs, wheels
+        return [free(r) for r in range(n)]
+
+    def apply(self, proposed: list[tuple[float, float, float]], accepted: list[bool]) -> None:
+        """Step 6: the accepted moves take effect (headings are set by the caller)."""
+        for r in range(self.n):
+            if accepted[r]:
+                self.x[r], self.y[r] = proposed[r][0], proposed[r][1]
 
     def _blocker(self, r: int, qx: float, qy: float) -> int:
         """The first obstacle robot ``r`` at (qx, qy) would overlap: -2 a wall, j a robot (at
@@ -262,8 +287,11 @@ class _World:
                     qx, qy = px, py
             self.x[r], self.y[r] = qx, qy
 
-    def _energy(self, t: int, wheels: npt.NDArray, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
-        """Station ownership, charging, drain and death (§4.1, docs/model.md)."""
+    def station(self, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
+        """Step 7 (§4.1, docs/model.md): the owner keeps the station while alive, within the
+        charging distance and within the tolerance of its anchor; a free station goes to the
+        lowest-index living robot (not the one just released) that moved less than the
+        tolerance this step and is within the charging distance."""
         p = self.p
         tol_sq, station_sq = p.charge_tolerance**2, p.charge_distance**2
         released = -1
@@ -280,6 +308,11 @@ class _World:
                 if self.alive[r] and r != released and moved_sq < tol_sq and on_station:
                     self.owner, self.anchor = r, (self.x[r], self.y[r])
                     break
+
+    def energy_step(self, t: int, wheels: npt.NDArray) -> None:
+        """Step 8 (§4.1): drain, charge the owner, cap at E_max; a robot at 0 dies at step
+        t + 1 and frees the station it owned."""
+        p = self.p
         for r in np.flatnonzero(self.alive).tolist():
             gain = p.charge_rate * p.dt if self.owner == r else 0.0
             spent = drain(wheels[r, 0], wheels[r, 1], p)
@@ -329,8 +362,8 @@ def simulate(
                 t_energy[g, trial, 0] = w.energy
             for t in range(steps):
                 inputs, outputs, wheels = w.step(t)
-                if spec.energy:
-                    _record_sharing(stats[g, trial], w, wheels, p)
+                if spec.energy:  # 9. record
+                    record(stats[g, trial], w, wheels, p)
                 if (t + 1) % p.sample_every == 0:
                     samples[g, trial, (t + 1) // p.sample_every - 1] = np.stack([w.x, w.y], -1)
                 if trace:
@@ -347,8 +380,9 @@ def simulate(
     return SimResult(final_pose, final_energy, death, samples, stats, traced)
 
 
-def _record_sharing(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimParams) -> None:
-    """Accumulate one step of the sharing statistics (F_s Eq. 6, b_simple Eq. 7, b_extra Eq. 8)."""
+def record(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimParams) -> None:
+    """Step 9: accumulate one step of the sharing statistics (F_s Eq. 6, b_simple Eq. 7,
+    b_extra Eq. 8)."""
     stats[rec.ENERGY_SUM] += w.energy.sum()
     alive = np.nonzero(w.alive)[0]
     if alive.size == 0:
