@@ -424,7 +424,7 @@ def sweep(
     """Run presets x seeds as Ray tasks; a restarted sweep skips finished runs and resumes the
     unfinished ones. Progress (runs done, running, left; each run's generation and best so far;
     an ETA) goes to stderr while it runs."""
-    from swarmtai.sweep import format_rows, parse_seeds
+    from swarmtai.sweep import Resources, format_rows, parse_seeds
     from swarmtai.sweep import sweep as run_sweep
 
     rows = run_sweep(
@@ -437,10 +437,7 @@ def sweep(
             "neat.population": population,
             "run.trials": trials,
         },
-        address=address,
-        cpus_per_run=cpus_per_run,
-        gpus_per_run=gpus_per_run,
-        arch=arch,
+        resources=Resources(address, cpus_per_run, gpus_per_run, arch),
         progress_stream=None if quiet else sys.stderr,
         progress_every=progress_every,
     )
@@ -482,6 +479,7 @@ def reproduce(
     number and claim beside ours with its test and verdict."""
     from swarmtai.reproduce import reproduce as run_study
     from swarmtai.reproduce import select
+    from swarmtai.sweep import Resources
 
     chosen = select(study, seeds, presets_)
     out = out if out is not None else Path(f"reproduction-{study}")
@@ -489,10 +487,7 @@ def reproduce(
         chosen,
         out,
         command="swarmtai " + " ".join(sys.argv[1:]) if sys.argv[1:] else "swarmtai reproduce",
-        address=address,
-        cpus_per_run=cpus_per_run,
-        gpus_per_run=gpus_per_run,
-        arch=arch,
+        resources=Resources(address, cpus_per_run, gpus_per_run, arch),
         progress_stream=None if quiet else sys.stderr,
     )
     if as_json:

@@ -13,9 +13,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from swarmtai.errors import SwarmtaiError
+
+if TYPE_CHECKING:
+    from swarmtai.sweep import Resources
 
 PAPER_PRESETS = (
     "aggregation-fit",
@@ -159,10 +162,7 @@ def reproduce(
     out: Path,
     *,
     command: str,
-    address: str | None = None,
-    cpus_per_run: float = 1.0,
-    gpus_per_run: float = 0.0,
-    arch: str = "cpu",
+    resources: Resources | None = None,
     progress_stream: TextIO | None = None,
     progress_every: float = 30.0,
 ) -> dict[str, Any]:
@@ -179,7 +179,7 @@ def reproduce(
     from swarmtai.analysis.report import write_report
     from swarmtai.fileio import write_text_atomic
     from swarmtai.runs import check_out_path
-    from swarmtai.sweep import sweep
+    from swarmtai.sweep import Resources, sweep
 
     paper = load_paper()  # a broken paper.toml is found before hours of runs
     check_out_path(out)
@@ -191,10 +191,7 @@ def reproduce(
         list(range(study.seeds)),
         runs_dir,
         overrides=study.overrides,
-        address=address,
-        cpus_per_run=cpus_per_run,
-        gpus_per_run=gpus_per_run,
-        arch=arch,
+        resources=resources or Resources(),
         progress_stream=progress_stream,
         progress_every=progress_every,
     )

@@ -23,6 +23,17 @@ from swarmtai.progress import SweepProgress, duration
 
 
 @dataclass(frozen=True)
+class Resources:
+    """Where and on what a sweep's runs run: a Ray cluster (None: a local Ray instance), the
+    CPUs (also Taichi's threads) and GPUs each run asks for, and the Taichi backend."""
+
+    address: str | None = None
+    cpus_per_run: float = 1.0
+    gpus_per_run: float = 0.0
+    arch: str = "cpu"
+
+
+@dataclass(frozen=True)
 class RunSpec:
     preset: str
     seed: int
@@ -171,10 +182,7 @@ def sweep(
     *,
     overrides: Sequence[str] = (),
     shortcuts: dict[str, Any] | None = None,
-    address: str | None = None,
-    cpus_per_run: float = 1.0,
-    gpus_per_run: float = 0.0,
-    arch: str = "cpu",
+    resources: Resources = Resources(),
     progress_stream: TextIO | None = None,
     progress_every: float = 30.0,
 ) -> list[dict[str, Any]]:
@@ -195,7 +203,7 @@ def sweep(
     specs = [RunSpec(p, s, out / f"{p}-s{s}") for s in seeds for p in presets]
     configs = [build_config(x.preset, overrides, {**shortcuts, "run.seed": x.seed}) for x in specs]
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
-    threads = max(1, int(cpus_per_run))
+    threads = max(1, int(resources.cpus_per_run))
     env = {"TI_CPU_MAX_NUM_THREADS": str(threads), "ENABLE_TAICHI_HEADER_PRINT": "0"}
     neutral = tempfile.mkdtemp(prefix="swarmtai-ray-")
     here = os.getcwd()
@@ -204,17 +212,19 @@ def sweep(
     # installed package. An empty folder of our own keeps them on the installed one.
     os.chdir(neutral)
     try:
-        if address is None:
+        if resources.address is None:
             ray.init(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
         else:
-            ray.init(address=address, log_to_driver=False, runtime_env={"env_vars": env})
+            ray.init(address=resources.address, log_to_driver=False, runtime_env={"env_vars": env})
     finally:
         os.chdir(here)
     try:
-        task = ray.remote(num_cpus=cpus_per_run, num_gpus=gpus_per_run, max_retries=2)(run_one)
+        task = ray.remote(
+            num_cpus=resources.cpus_per_run, num_gpus=resources.gpus_per_run, max_retries=2
+        )(run_one)
         board = ray.remote(num_cpus=0)(ProgressBoard).remote()
         futures = {
-            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, arch, board): x
+            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, resources.arch, board): x
             for x, c, state in zip(specs, configs, states, strict=True)
         }
         progress = SweepProgress.start(

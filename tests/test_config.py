@@ -14,22 +14,9 @@ from swarmtai.config import (
 )
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evolve import evolve
+from swarmtai.reproduce import PAPER_PRESETS
 
-PAPER = [
-    "aggregation-fit",
-    "aggregation-random",
-    "aggregation-ns-cm",
-    "aggregation-ns-cl",
-    "aggregation-ns-cmcl",
-    "sharing-fit",
-    "sharing-random",
-    "sharing-ns",
-    "sharing-ns-extra",
-    "sharing-pmcns",
-    "sharing-pmcns-extra",
-    "sharing-scalarization",
-    "sharing-scalarization-extra",
-]
+PAPER = list(PAPER_PRESETS)
 LISTED = [name for name, _ in preset_summaries()]
 TINY = [
     "neat.population=6",
