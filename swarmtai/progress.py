@@ -67,14 +67,15 @@ class SweepProgress:
         return [r for n, r in self.runs.items() if n not in self.done and r.first is not None]
 
     def eta(self, now: float) -> float | None:
-        """Seconds left at the rate this sweep has computed generations so far (None before
-        the first one)."""
-        computed = sum(
-            r.generation - r.first + 1 for r in self.runs.values() if r.first is not None
-        )
+        """Seconds left at the rate this sweep has computed generations so far: 0 when nothing
+        is left, None before the first generation."""
+        left = sum(r.generations - 1 - r.generation for r in self.runs.values())
+        if left <= 0:
+            return 0.0
+        started = [r for r in self.runs.values() if r.first is not None]
+        computed = sum(r.generation - (r.first or 0) + 1 for r in started)
         if computed <= 0 or now <= self.began:
             return None
-        left = sum(r.generations - 1 - r.generation for r in self.runs.values())
         return left * (now - self.began) / computed
 
     def line(self, now: float) -> str:

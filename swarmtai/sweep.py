@@ -258,11 +258,13 @@ def _wait(
         ready, pending = ray.wait(pending, num_returns=1, timeout=min(every, 5.0))
         for name, (first, generation, best) in ray.get(board.snapshot.remote()).items():
             progress.report(name, generation, best, first)
+        ended = False  # a run that computed something ended: worth a line
         for future in ready:
             row = ray.get(future)
             rows.append(row)
             progress.finish(Path(row["run_dir"]).name, row["generations"] - 1, row["best_so_far"])
             if stream is not None and row["status"] != "skipped (complete)":
+                ended = True
                 best = row["best_so_far"]
                 stream.write(
                     f"{row['status']} {Path(row['run_dir']).name}: {row['generations']} "
@@ -270,10 +272,13 @@ def _wait(
                     f"({duration(row['seconds'])})\n"
                 )
         now = time.monotonic()
-        if stream is not None and (ready or now - last >= every):
+        if stream is not None and pending and (ended or now - last >= every):
             stream.write(progress.line(now) + "\n")
             stream.flush()
             last = now
+    if stream is not None:
+        stream.write(progress.line(time.monotonic()) + "\n")
+        stream.flush()
     return rows
 
 

@@ -28,3 +28,10 @@ def test_progress_line_counts_runs_and_projects_the_rest() -> None:
     p.finish("a-s0", 9, 0.6)
     assert p.running[0].name == "a-s1"
     assert p.line(160.0).startswith("sweep 1m00s: 2 done, 1 running, 1 left | a-s1 gen 0/9")
+
+
+def test_a_sweep_with_nothing_left_has_no_eta_to_wait_for() -> None:
+    p = SweepProgress.start([("a-s0", 3)], now=0.0)
+    p.finish("a-s0", 2, 0.4)  # complete already
+    assert p.eta(5.0) == 0.0
+    assert p.line(5.0) == "sweep 0m05s: 1 done, 0 running, 0 left | ETA 0m00s"
