@@ -372,13 +372,17 @@ def replay(
 @click.option(
     "--out", "out_dir", required=True, type=click.Path(path_type=Path), help="Report folder."
 )
-def report(runs_dir: Path, out_dir: Path) -> None:
-    """Figures (PNG) and tables (Markdown, CSV) of every run under RUNS_DIR, grouped by method."""
+@click.option(
+    "--unfinished", is_flag=True, help="Include unfinished runs (left out and listed by default)."
+)
+def report(runs_dir: Path, out_dir: Path, unfinished: bool) -> None:
+    """Figures (PNG) and tables (Markdown, CSV) of every finished run under RUNS_DIR, grouped by
+    task and method."""
     from swarmtai.analysis.report import write_report
 
     if out_dir.exists() and not out_dir.is_dir():
         raise SwarmtaiError(f"--out {out_dir} is a file, not a folder")
-    written = write_report(runs_dir, out_dir)
+    written = write_report(runs_dir, out_dir, unfinished=unfinished)
     click.echo(f"wrote {len(written)} files to {out_dir} (see {out_dir / 'report.md'})")
 
 

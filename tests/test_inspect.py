@@ -66,6 +66,30 @@ def test_replay_of_a_run(capsys, runs_root: Path, tmp_path: Path) -> None:
     assert "/trial_2/arena/robots" not in rows
 
 
+def test_report_leaves_unfinished_runs_out_unless_asked(capsys, tmp_path: Path) -> None:
+    root = tmp_path / "runs"
+    for seed, generations in ((0, 2), (1, 2)):
+        config = build_config(
+            "smoke-sharing",
+            [f"run.generations={generations}", "log.rerun=false"],
+            {"run.seed": seed},
+        )
+        evolve(config, root / f"smoke-sharing-s{seed}")
+    text = (root / "smoke-sharing-s1" / "config.toml").read_text()
+    (root / "smoke-sharing-s1" / "config.toml").write_text(
+        text.replace("generations = 2", "generations = 5")
+    )  # as if the run had been stopped after 2 of 5 generations
+    code, _, err = run_cli(capsys, "report", str(root), "--out", str(tmp_path / "a"))
+    assert code == 0, err
+    report = (tmp_path / "a" / "report.md").read_text()
+    assert "PMCNS-simple: 1 runs" in report
+    assert "Unfinished runs, left out: smoke-sharing-s1 (2 of 5 generations)." in report
+    args = ("report", str(root), "--out", str(tmp_path / "b"), "--unfinished")
+    code, _, err = run_cli(capsys, *args)
+    assert code == 0, err
+    assert "PMCNS-simple: 2 runs" in (tmp_path / "b" / "report.md").read_text()
+
+
 def test_replay_of_a_20_robot_run_uses_20_robots(capsys, tmp_path: Path) -> None:
     run_dir = tmp_path / "big"
     config = build_config(

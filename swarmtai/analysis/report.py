@@ -161,9 +161,14 @@ TITLES = {
 
 
 def write_report(
-    runs_dir: str | Path, out_dir: str | Path, *, som_shape: tuple[int, int] = (5, 5)
+    runs_dir: str | Path,
+    out_dir: str | Path,
+    *,
+    som_shape: tuple[int, int] = (5, 5),
+    unfinished: bool = False,
 ) -> list[Path]:
-    """Write the report (see the module docstring); return the files written."""
+    """Write the report (see the module docstring); return the files written. Unfinished runs
+    are listed and left out, unless ``unfinished``."""
     from swarmtai.analysis import plots
 
     root, out = Path(runs_dir), Path(out_dir)
@@ -171,7 +176,7 @@ def write_report(
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
     for task in tasks_under(root):
         try:
-            runs = load_runs(root, task=task)
+            runs = load_runs(root, task=task, unfinished=unfinished)
         except SwarmtaiError as exc:
             markdown += [f"## {task}", "", f"Nothing to report: {exc}.", ""]
             continue
