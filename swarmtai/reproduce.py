@@ -176,16 +176,15 @@ def reproduce(
         verdict_counts,
     )
     from swarmtai.analysis.paper import load_paper
-    from swarmtai.analysis.report import write_report
+    from swarmtai.analysis.report import prepare_report_dir, write_report
     from swarmtai.fileio import write_text_atomic
     from swarmtai.runs import check_out_path
     from swarmtai.sweep import Resources, sweep
 
     paper = load_paper()  # a broken paper.toml is found before hours of runs
     check_out_path(out)
-    if out.exists() and not out.is_dir():
-        raise SwarmtaiError(f"--out {out} is a file, not a folder")
     runs_dir, report_dir = out / "runs", out / "report"
+    prepare_report_dir(report_dir)  # a folder of the user's is refused before anything runs
     rows = sweep(
         study.presets,
         list(range(study.seeds)),

@@ -45,3 +45,20 @@ def test_reproduce_resumes_without_redoing_finished_runs(tmp_path: Path) -> None
     assert [r["status"] for r in again["rows"]] == ["skipped (complete)"] * 2
     assert digests(out / "runs") == before  # no finished generation computed again
     assert (out / "report" / "paper-comparison.md").read_text() == comparison
+
+
+def test_reproduce_and_report_leave_a_folder_of_the_users_alone(tmp_path: Path) -> None:
+    from swarmtai.analysis.report import write_report
+
+    out = tmp_path / "study"
+    (out / "report").mkdir(parents=True)
+    notes = out / "report" / "report.md"
+    notes.write_text("my own notes")
+    study = Study("tiny", "one smoke run", ("smoke-sharing",), 1, ("run.generations=1",))
+    with pytest.raises(SwarmtaiError, match="holds files that no swarmtai report wrote"):
+        reproduce(study, out, command="test")
+    assert notes.read_text() == "my own notes"
+    assert not (out / "runs").exists()  # refused before any run started
+    with pytest.raises(SwarmtaiError, match="holds files that no swarmtai report wrote"):
+        write_report(tmp_path, out / "report")
+    assert sorted(p.name for p in (out / "report").iterdir()) == ["report.md"]

@@ -148,6 +148,25 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     }
 
 
+REPORT_MARKER = ".swarmtai-report"
+"""Marks a folder the report wrote, so that writing a report into it again replaces only the
+report's own files."""
+
+
+def prepare_report_dir(out: Path) -> None:
+    """A report goes to a new or empty folder, or to one a report was written to before (it
+    holds the marker); any other folder holds the user's files and is refused untouched."""
+    from swarmtai.runs import check_out_path
+
+    check_out_path(out)
+    if out.is_dir() and any(out.iterdir()) and not (out / REPORT_MARKER).is_file():
+        raise SwarmtaiError(
+            f"{out} holds files that no swarmtai report wrote; give the report a new or empty "
+            "folder"
+        )
+    write_text_atomic(out / REPORT_MARKER, "swarmtai report\n")
+
+
 TITLES = {
     "highest": "Highest post-evaluated fitness per run (each run's final best so far)",
     "mann-whitney": "Mann-Whitney U tests of the highest post-evaluated fitness (two-sided)",
@@ -172,6 +191,7 @@ def write_report(
     from swarmtai.analysis import plots
 
     root, out = Path(runs_dir), Path(out_dir)
+    prepare_report_dir(out)
     written: list[Path] = []
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
     for task in tasks_under(root):
