@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.stats import mannwhitneyu
 
 from swarmtai.analysis import load_runs
 from swarmtai.analysis.comparison import (
@@ -171,3 +172,61 @@ def test_the_comparison_says_what_holds(study) -> None:
     held = sum(c.verdict == HOLDS for c in checks["claims"])
     failed = sum(c.verdict == FAILS for c in checks["claims"])
     assert f"| claims | {held} | {failed} | {n - held - failed} |" in text
+
+
+def _aggregation_runs(root: Path, preset: str, seeds: int, **kwargs) -> None:
+    for i in range(seeds):
+        make_run(root / f"{preset}-s{i}", preset=preset, **kwargs)
+
+
+def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
+    rng = np.random.default_rng(0)
+    gens = 41  # generations 0..40, the window of §3.3's claim
+    fit_cm = {"cm": np.full((gens, 4, 50), 0.2) + rng.normal(0, 0.001, (gens, 4, 50))}
+    _aggregation_runs(
+        tmp_path,
+        "aggregation-fit",
+        6,
+        best_so_far=[0.5] * gens,
+        fitness=[[0.9, 0.95, 0.5, 0.5]] * gens,
+        complexity=[[80, 90, 71, 71]] * gens,
+        behaviour=fit_cm,
+    )
+    for preset in ("aggregation-ns-cm", "aggregation-ns-cmcl"):
+        _aggregation_runs(
+            tmp_path,
+            preset,
+            6,
+            best_so_far=[0.8] * gens,
+            fitness=[[0.9, 0.95, 0.5, 0.5]] * gens,
+            complexity=[[72, 74, 71, 71]] * gens,
+            behaviour={"cm": rng.uniform(0.0, 1.0, (gens, 4, 50))},
+        )
+    runs = load_runs(tmp_path, task="aggregation")
+    early = check_claim(_claim("aggregation-ns-cm-early"), runs)
+    assert early.verdict == HOLDS
+    assert early.ours == "NS-cm significantly above at 36 of 36 generations"
+    # every generation: 6 runs at 0.8 against 6 at 0.5 (tied within each group)
+    tied = mannwhitneyu([0.8] * 6, [0.5] * 6, alternative="two-sided").pvalue
+    assert early.p_value == pytest.approx(tied)
+    simpler = check_claim(_claim("aggregation-ns-simpler"), runs)
+    assert simpler.verdict == HOLDS  # 72 against 80 at every level (no test: the paper gives none)
+    assert "0.6: 72.0 vs 80.0" in simpler.ours
+    concentrated = check_claim(_claim("aggregation-fit-concentrated"), runs)
+    assert concentrated.verdict == HOLDS  # Fit's vectors sit in one spot, NS-cm's are spread
+    assert concentrated.ours.startswith("share in Fit's two main regions: 100.0 % vs ")
+    assert concentrated.p_value == pytest.approx(tied)  # 100 % in every Fit run, less in each NS
+    # a claim about generations 5..40 cannot be tested on runs that stop at generation 20
+    short = tmp_path / "short"
+    for preset in ("aggregation-fit", "aggregation-ns-cl"):
+        _aggregation_runs(
+            short,
+            preset,
+            2,
+            best_so_far=[0.5] * 21,
+            fitness=[[0.5]] * 21,
+            complexity=[[71]] * 21,
+        )
+    untested = check_claim(_claim("aggregation-ns-cl-early"), load_runs(short, task="aggregation"))
+    assert untested.verdict == UNTESTABLE
+    assert untested.ours == "runs end at generation 20"
