@@ -62,3 +62,21 @@ def test_reproduce_and_report_leave_a_folder_of_the_users_alone(tmp_path: Path) 
     with pytest.raises(SwarmtaiError, match="holds files that no swarmtai report wrote"):
         write_report(tmp_path, out / "report")
     assert sorted(p.name for p in (out / "report").iterdir()) == ["report.md"]
+
+
+def test_a_report_written_before_the_marker_is_recognised(tmp_path: Path) -> None:
+    from swarmtai.analysis.report import REPORT_MARKER, prepare_report_dir
+
+    old = tmp_path / "report"
+    old.mkdir()
+    (old / "report.md").write_text("# swarmtai report\n\nRuns under `x`.\n")
+    (old / "sharing-fitness.png").write_bytes(b"png")
+    prepare_report_dir(old)  # ours: accepted, and marked from now on
+    assert (old / REPORT_MARKER).is_file()
+    mixed = tmp_path / "mixed"
+    mixed.mkdir()
+    (mixed / "report.md").write_text("# swarmtai report\n")
+    (mixed / "thesis.tex").write_text("mine")
+    with pytest.raises(SwarmtaiError, match="no swarmtai report wrote"):
+        prepare_report_dir(mixed)
+    assert sorted(p.name for p in mixed.iterdir()) == ["report.md", "thesis.tex"]

@@ -45,6 +45,10 @@ class Check:
     p_value: float | None = None
     cell: tuple[str, str, str] | None = None
     """(table id, row key, column name) for a table cell."""
+    value: float | None = None
+    """Our number, when one was measured (also when it is not comparable)."""
+    why: str = ""
+    """Why the check is not testable."""
 
 
 def config_value(run: Run, key: str) -> Any:
@@ -80,8 +84,9 @@ def _given(value: T | None) -> T:
     return value
 
 
-def _untestable(entry: Any, paper: str, why: str) -> Check:
-    return Check(entry.id, entry.source, entry.text, paper, why, UNTESTABLE)
+def _untestable(entry: Any, paper: str, why: str, value: float | None = None) -> Check:
+    ours = why if value is None else f"{value:.4g} ({why})"
+    return Check(entry.id, entry.source, entry.text, paper, ours, UNTESTABLE, value=value, why=why)
 
 
 def _absent(method: str, task: str) -> str:
@@ -126,7 +131,7 @@ def check_value(value: PaperValue, runs: RunSet | None, level: float | None = No
         return _untestable(value, paper, how)
     why = unmet_requirements(members, value.requires)
     if why:  # measured, but on other sizes than the number depends on
-        return _untestable(value, paper, f"{ours:.4g} ({how}; not comparable: {why})")
+        return _untestable(value, paper, f"{how}; not comparable: {why}", value=ours)
     agrees = abs(ours - value.paper) <= value.tolerance
     return Check(
         value.id,
@@ -136,6 +141,7 @@ def check_value(value: PaperValue, runs: RunSet | None, level: float | None = No
         f"{ours:.4g} ({how})",
         HOLDS if agrees else FAILS,
         f"|ours - paper| <= {value.tolerance:g}",
+        value=ours,
     )
 
 
@@ -390,14 +396,6 @@ def _p(value: float | None) -> str:
     return "" if value is None else f"{value:.3g}"
 
 
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 MARK = {HOLDS: "agrees", FAILS: "differs", UNTESTABLE: "n/t"}
 
 
@@ -418,13 +416,9 @@ def _tables_markdown(cells: Sequence[Check], notes: Mapping[str, str]) -> list[s
             parts = []
             for name in columns:
                 c = by_cell[(row, name)]
-                number, _, how = c.ours.partition(" (")
                 if c.verdict == UNTESTABLE:
-                    measured = _is_number(number)
-                    reasons[
-                        how.rsplit("not comparable: ", 1)[-1].rstrip(")") if measured else c.ours
-                    ] = None
-                    number = number if measured else "-"
+                    reasons[c.why.rsplit("not comparable: ", 1)[-1]] = None
+                number = "-" if c.value is None else f"{c.value:.4g}"
                 parts.append(f"{c.paper} / {number} ({MARK[c.verdict]})")
             lines.append(f"| {row} | " + " | ".join(parts) + " |")
         if reasons:

@@ -153,13 +153,29 @@ REPORT_MARKER = ".swarmtai-report"
 report's own files."""
 
 
+def _report_folder(out: Path) -> bool:
+    """Whether a report wrote ``out``: it holds the marker, or (a report written before the
+    marker existed) a ``report.md`` of ours and nothing but the files a report writes."""
+    if (out / REPORT_MARKER).is_file():
+        return True
+    head = out / "report.md"
+    try:
+        ours = head.is_file() and head.read_text(encoding="utf-8").startswith("# swarmtai report")
+    except (OSError, UnicodeDecodeError):
+        return False
+    names = ("report.md", "paper-comparison.md")
+    return ours and all(
+        p.is_file() and (p.name in names or p.suffix in (".png", ".csv")) for p in out.iterdir()
+    )
+
+
 def prepare_report_dir(out: Path) -> None:
     """A report goes to a new or empty folder, or to one a report was written to before (it
     holds the marker); any other folder holds the user's files and is refused untouched."""
     from swarmtai.runs import check_out_path
 
     check_out_path(out)
-    if out.is_dir() and any(out.iterdir()) and not (out / REPORT_MARKER).is_file():
+    if out.is_dir() and any(out.iterdir()) and not _report_folder(out):
         raise SwarmtaiError(
             f"{out} holds files that no swarmtai report wrote; give the report a new or empty "
             "folder"
