@@ -10,7 +10,9 @@ it, each step a ``ti.func`` with its rule in its docstring:
    its steepness k, recurrent links read the previous step (docs/evolution.md). Node values are
    flat: node ``i`` of robot ``r`` in world ``w`` has two slots, this step's and the previous
    step's, at ``(w * n_robots + r) * node_stride + 2 * i + parity`` (parity = step % 2), and a
-   link's code ``2 * src + recurrent`` selects its slot by XOR;
+   link's code ``2 * src + recurrent`` selects its slot by XOR. Between two sensor updates a
+   network without recurrent links has the previous step's inputs, so its node values are
+   copied (:func:`_repeat_network`), not computed again;
 3. actuate (:func:`_actuate`): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
    output above STOP_THRESHOLD stops both wheels;
 4. propose move (:func:`_propose_move`): the exact arc of the differential drive;
@@ -135,7 +137,8 @@ SCALARS = (
 """The kernel's integer arguments, in signature order."""
 Arrays = namedtuple(
     "Arrays",
-    "params rays init_pose eval_start order bias steep act conn_start conn_code conn_w pose energy"
+    "params rays init_pose eval_start order bias steep act conn_start conn_code conn_w feedforward"
+    " pose energy"
     " death values scratch world grid_start grid_fill grid_items grid_cell samples stats"
     " tr_pose tr_energy tr_in tr_out tr_charge",
 )
@@ -356,6 +359,16 @@ def _network(A: ti.template(), C: ti.template(), g: i32, base: i32, me: i32, cur
 
 
 @ti.func
+def _repeat_network(A: ti.template(), g: i32, base: i32, cur: i32):
+    """Step 2 between two sensor updates for a network without recurrent links: its inputs are
+    held, so every node takes exactly the value it had in the previous step; it is copied
+    instead of computed again (the same floats, at a fraction of the cost)."""
+    for e in range(A.eval_start[g], A.eval_start[g + 1]):
+        node = base + 2 * A.order[e]
+        A.values[node + cur] = A.values[node + 1 - cur]
+
+
+@ti.func
 def _actuate(A: ti.template(), C: ti.template(), me: i32):
     """Step 3, actuate (§3.1): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
     output ``o2`` above STOP_THRESHOLD sets both to 0. Returns (vl, vr)."""
@@ -405,11 +418,16 @@ def _control(
     if A.death[w, r] < 0:
         base = (w * C.n_robots + r) * C.node_stride
         me = base + cur  # slot of node i in this step: me + 2 i
-        if t % C.sensor_period == 0:
+        g = w // C.n_trials
+        sensing = t % C.sensor_period == 0
+        if sensing:
             _sense(A, C, w, r, px, py, ti.cos(th), ti.sin(th), me, sharing)
         else:
             _hold_inputs(A, C, base, cur)
-        _network(A, C, w // C.n_trials, base, me, cur)
+        if sensing or A.feedforward[g] == 0:
+            _network(A, C, g, base, me, cur)
+        else:
+            _repeat_network(A, g, base, cur)
         left, right = _actuate(A, C, me)
         vl = left
         vr = right
@@ -701,6 +719,7 @@ def run_step(
     conn_start: ND(dtype=i32, ndim=1),
     conn_code: ND(dtype=i32, ndim=1),
     conn_w: ND(dtype=f32, ndim=1),
+    feedforward: ND(dtype=i32, ndim=1),
     pose: ND(dtype=f32, ndim=3),
     energy: ND(dtype=f64, ndim=2),
     death: ND(dtype=i32, ndim=2),
@@ -735,6 +754,7 @@ def run_step(
             conn_start=conn_start,
             conn_code=conn_code,
             conn_w=conn_w,
+            feedforward=feedforward,
             pose=pose,
             energy=energy,
             death=death,

@@ -39,6 +39,15 @@ def ray_table(p: SimParams) -> npt.NDArray[np.float32]:
     return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], -1), np.float32)
 
 
+def feedforward(batch: PhenotypeBatch) -> npt.NDArray[np.int32]:
+    """(G,) 1 for each genome without a recurrent link: between two sensor updates its held
+    inputs give every node the value of the previous step, which the kernel then copies."""
+    links = np.concatenate([[0], np.cumsum(batch.conn_recurrent, dtype=np.int64)])
+    first = batch.conn_start[batch.eval_start[:-1]]
+    last = batch.conn_start[batch.eval_start[1:]]
+    return np.ascontiguousarray(links[last] - links[first] == 0, np.int32)
+
+
 GRID_FROM = 16
 """Swarms of at least this many robots use the neighbour grid; smaller ones one cell."""
 
@@ -220,6 +229,7 @@ class TaichiSimulator:
             "conn_start": batch.conn_start,
             "conn_code": (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
             "conn_w": batch.conn_weight,
+            "feedforward": feedforward(batch),
         }
         if self.device:
             inputs = {name: _to_device(x) for name, x in inputs.items()}
