@@ -68,11 +68,9 @@ def test_replay_of_a_run(capsys, runs_root: Path, tmp_path: Path) -> None:
 
 def test_report_leaves_unfinished_runs_out_unless_asked(capsys, tmp_path: Path) -> None:
     root = tmp_path / "runs"
-    for seed, generations in ((0, 2), (1, 2)):
+    for seed in (0, 1):
         config = build_config(
-            "smoke-sharing",
-            [f"run.generations={generations}", "log.rerun=false"],
-            {"run.seed": seed},
+            "smoke-sharing", ["run.generations=2", "log.rerun=false"], {"run.seed": seed}
         )
         evolve(config, root / f"smoke-sharing-s{seed}")
     text = (root / "smoke-sharing-s1" / "config.toml").read_text()
