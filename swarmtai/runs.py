@@ -36,7 +36,7 @@ import re
 import signal
 import zipfile
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -225,6 +225,9 @@ class Run:
     """One dict per finished generation (generations.jsonl)."""
     archive: dict[str, npt.NDArray[Any]]
     """``behaviours`` (A, D) and ``generation`` (A,); empty arrays without novelty."""
+    _fitness_complexity: list[tuple[npt.NDArray[Any], npt.NDArray[Any]]] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     @property
     def generations(self) -> int:
@@ -251,6 +254,14 @@ class Run:
     def population(self, generation: int) -> dict[str, npt.NDArray[Any]]:
         """fitness, score, complexity and behaviour_<name> of one generation's individuals."""
         return read_npz(population_path(self.path, generation))
+
+    def fitness_complexity(self) -> list[tuple[npt.NDArray[Any], npt.NDArray[Any]]]:
+        """Every generation's (fitness, complexity) arrays, read once and kept: the complexity
+        tables and their tests look at them level after level."""
+        if self._fitness_complexity is None:
+            pops = [self.population(g) for g in range(self.generations)]
+            self._fitness_complexity = [(p["fitness"], p["complexity"]) for p in pops]
+        return self._fitness_complexity
 
     def behaviours(self, name: str) -> npt.NDArray[np.float64]:
         """(generations, P, D) behaviour ``name`` of every individual of every generation."""

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from swarmtai.errors import SwarmtaiError
-from swarmtai.runs import CONFIG, Run, load_run
+from swarmtai.runs import CONFIG, Run, load_run, read_config_file
 
 PREFIX = {
     "fitness": "Fit",
@@ -65,7 +65,7 @@ def tasks_under(folder: str | Path) -> list[str]:
     root = Path(folder)
     if not root.is_dir():
         raise SwarmtaiError(f"{root} is not a folder of runs")
-    return sorted({load_run(c.parent).config["run"]["task"] for c in root.rglob(CONFIG)})
+    return sorted({read_config_file(c.parent)["run"]["task"] for c in root.rglob(CONFIG)})
 
 
 def load_runs(folder: str | Path, *, task: str | None = None, unfinished: bool = False) -> RunSet:

@@ -20,7 +20,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from swarmtai.analysis.collection import RunSet
-from swarmtai.analysis.complexity import least_complex_per_run
+from swarmtai.analysis.complexity import complexity_table, least_complex_per_run
 from swarmtai.analysis.fitness import highest_fitness, mann_whitney, per_generation_tests
 from swarmtai.analysis.paper import Paper, PaperClaim, PaperTable, PaperValue
 from swarmtai.errors import SwarmtaiError
@@ -107,12 +107,11 @@ def measure(runs: Sequence[Run], name: str, level: float | None = None) -> tuple
         survived = np.concatenate(first) > 0
         return float(survived.mean()), f"{int(survived.sum())} of {survived.size} genomes"
     if name in ("least_complexity", "least_complexity_generation"):
-        found = least_complex_per_run(runs, [_given(level)])[float(_given(level))]
-        if not found:
+        row = complexity_table(runs, [_given(level)])[0]
+        if not row.runs_reaching:
             return float("nan"), f"no run reached {level:g}"
-        column = 0 if name == "least_complexity" else 1
-        value = float(np.mean([x[column] for x in found]))
-        return value, f"{len(found)} of {len(runs)} runs reached {level:g}"
+        value = row.mean_complexity if name == "least_complexity" else row.mean_generation
+        return value, f"{row.runs_reaching} of {len(runs)} runs reached {level:g}"
     return float("nan"), "our Kohonen map's regions are not the paper's"
 
 

@@ -42,30 +42,26 @@ def simplest(
     return best
 
 
-def _fitness_complexity(run: Run) -> list[tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]]:
-    """Each generation's (fitness, complexity) arrays: the fitness in evolution (the harmonic
-    mean of the run's trials), as the paper's tables use."""
-    pops = [run.population(g) for g in range(run.generations)]
-    return [(p["fitness"], p["complexity"]) for p in pops]
-
-
 def least_complex_per_run(
     runs: Sequence[Run], levels: Sequence[float]
 ) -> dict[float, list[tuple[int, int]]]:
     """Per level: (complexity, generation) of each run's least complex individual with fitness
     >= level, for the runs that reached it -- the per-run values behind one row of Tables 2-3
-    and the samples of the paper's Mann-Whitney test on complexity (§4.5). Each population
-    file is read once, whatever the number of levels."""
-    loaded = [_fitness_complexity(run) for run in runs]
+    and the samples of the paper's Mann-Whitney test on complexity (§4.5). The fitness is the
+    fitness in evolution (the harmonic mean of the run's trials), as the paper's tables use;
+    each run reads its population files once (:meth:`Run.fitness_complexity`)."""
+    loaded = [run.fitness_complexity() for run in runs]
     return {
         float(level): [x for x in (simplest(gens, level) for gens in loaded) if x is not None]
         for level in levels
     }
 
 
-def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[ComplexityRow]:
-    """One row per fitness level, averaged over the runs that reached it."""
-    per_level = least_complex_per_run(runs, levels)
+def complexity_rows(
+    per_level: dict[float, list[tuple[int, int]]], levels: Sequence[float]
+) -> list[ComplexityRow]:
+    """One row per level from :func:`least_complex_per_run`'s result: the runs that reached
+    it, and the mean generation and complexity of their least complex individuals."""
     rows = []
     for level in levels:
         found = per_level[float(level)]
@@ -78,3 +74,8 @@ def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[Compl
             )
         )
     return rows
+
+
+def complexity_table(runs: Sequence[Run], levels: Sequence[float]) -> list[ComplexityRow]:
+    """One row per fitness level, averaged over the runs that reached it."""
+    return complexity_rows(least_complex_per_run(runs, levels), levels)

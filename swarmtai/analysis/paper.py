@@ -165,3 +165,12 @@ def _build(data: dict[str, Any], path: Path) -> Paper:
     if unknown:
         raise SwarmtaiError(f"{path.name}: unknown measures {', '.join(unknown)}")
     return paper
+
+
+def paper_levels(task: str) -> list[float]:
+    """The fitness levels of the paper's complexity table for ``task`` (Table 2: 0.60-0.85 for
+    aggregation, Table 3: 0.2-0.9 for sharing), as ``paper.toml`` holds them."""
+    tables = [t for t in load_paper().tables if t.task == task and t.key == "fitness level"]
+    if not tables:
+        raise SwarmtaiError(f"paper.toml has no complexity table for {task}")
+    return [float(row[0]) for row in tables[0].rows]

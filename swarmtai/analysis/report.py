@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.analysis.collection import RunSet, load_runs, tasks_under
-from swarmtai.analysis.complexity import least_complex_per_run
+from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
     compare_methods,
@@ -39,6 +39,7 @@ from swarmtai.analysis.fitness import (
     mann_whitney,
     per_generation_tests,
 )
+from swarmtai.analysis.paper import paper_levels
 from swarmtai.analysis.som import pooled_behaviours, train_map
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
@@ -46,11 +47,6 @@ from swarmtai.fileio import write_atomic, write_text_atomic
 SOM_BEHAVIOURS = {"aggregation": ("cm",), "sharing": ("extra", "simple")}
 """The behaviours each task's Kohonen maps are trained on: b_cm (Fig. 3), b_extra (Fig. 9, 12),
 and b_simple for comparison."""
-LEVELS = {
-    "aggregation": [0.60, 0.65, 0.70, 0.75, 0.80, 0.85],
-    "sharing": [0.2, 0.4, 0.6, 0.8, 0.9],
-}
-"""Fitness levels of the complexity tables: the paper's Tables 2 and 3."""
 
 
 def _csv(rows: list[list[Any]]) -> str:
@@ -110,17 +106,14 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     complexity = [["fitness level"]]
     for method in groups:
         complexity[0] += [f"{method} runs", f"{method} generation", f"{method} complexity"]
-    levels = LEVELS[task]
+    levels = paper_levels(task)
     per_run = {m: least_complex_per_run(groups[m], levels) for m in groups}
-    for level in levels:
+    rows = {m: complexity_rows(per_run[m], levels) for m in groups}
+    for i, level in enumerate(levels):
         row: list[Any] = [level]
         for method in groups:
-            found = per_run[method][float(level)]
-            row += [
-                len(found),
-                float(np.mean([g for _, g in found])) if found else float("nan"),
-                float(np.mean([c for c, _ in found])) if found else float("nan"),
-            ]
+            r = rows[method][i]
+            row += [r.runs_reaching, r.mean_generation, r.mean_complexity]
         complexity.append(row)
     complexity_tests: list[list[Any]] = [["fitness level", "method A", "method B", "U", "p-value"]]
     for level in levels:
