@@ -168,7 +168,7 @@ def reproduce(
 ) -> dict[str, Any]:
     """Run (or continue) ``study`` into ``out/runs`` and write ``out/report``; return the sweep's
     rows, the files written and the verdict counts."""
-    from swarmtai.analysis.collection import load_runs
+    from swarmtai.analysis.collection import RunSet, load_tasks
     from swarmtai.analysis.comparison import (
         compare,
         comparison_markdown,
@@ -194,14 +194,9 @@ def reproduce(
         progress_stream=progress_stream,
         progress_every=progress_every,
     )
-    written = write_report(runs_dir, report_dir)
-    by_task = {}
-    for task in ("aggregation", "sharing"):
-        try:
-            by_task[task] = load_runs(runs_dir, task=task)
-        except SwarmtaiError:  # no finished run of this task
-            continue
-    checks = compare(paper, by_task)
+    loaded = load_tasks(runs_dir)  # read once, for the report and the comparison
+    written = write_report(runs_dir, report_dir, loaded=loaded)
+    checks = compare(paper, {t: r for t, r in loaded.items() if isinstance(r, RunSet)})
     text = comparison_markdown(checks, what_was_run(study, runs_dir, command), table_notes(paper))
     path = report_dir / "paper-comparison.md"
     write_text_atomic(path, text)

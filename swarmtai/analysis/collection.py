@@ -124,3 +124,17 @@ def _check_comparable(runs: list[Run]) -> None:
                 f"runs that cannot be compared: {where[task]} and {run.path} differ in "
                 "trial length, sampling or swarm size; analyse them separately"
             )
+
+
+def load_tasks(
+    folder: str | Path, *, unfinished: bool = False
+) -> dict[str, RunSet | SwarmtaiError]:
+    """Every task below ``folder``: its :func:`load_runs` result, or the error saying why there
+    is nothing to analyse (e.g. no finished run)."""
+    out: dict[str, RunSet | SwarmtaiError] = {}
+    for task in tasks_under(folder):
+        try:
+            out[task] = load_runs(folder, task=task, unfinished=unfinished)
+        except SwarmtaiError as exc:
+            out[task] = exc
+    return out

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.analysis.collection import RunSet, load_runs, tasks_under
+from swarmtai.analysis.collection import RunSet, load_tasks
 from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
@@ -194,20 +194,21 @@ def write_report(
     *,
     som_shape: tuple[int, int] = (5, 5),
     unfinished: bool = False,
+    loaded: dict[str, RunSet | SwarmtaiError] | None = None,
 ) -> list[Path]:
     """Write the report (see the module docstring); return the files written. Unfinished runs
-    are listed and left out, unless ``unfinished``."""
+    are listed and left out, unless ``unfinished``. ``loaded`` is :func:`load_tasks` of
+    ``runs_dir``, when the caller has it already."""
     from swarmtai.analysis import plots
 
     root, out = Path(runs_dir), Path(out_dir)
     prepare_report_dir(out)
     written: list[Path] = []
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
-    for task in tasks_under(root):
-        try:
-            runs = load_runs(root, task=task, unfinished=unfinished)
-        except SwarmtaiError as exc:
-            markdown += [f"## {task}", "", f"Nothing to report: {exc}.", ""]
+    by_task = load_tasks(root, unfinished=unfinished) if loaded is None else loaded
+    for task, runs in by_task.items():
+        if isinstance(runs, SwarmtaiError):
+            markdown += [f"## {task}", "", f"Nothing to report: {runs}.", ""]
             continue
         groups = runs.groups
         markdown += [f"## {task}", ""]
