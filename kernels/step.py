@@ -106,8 +106,8 @@ WORLD, START, THINK, COLLIDE, SETTLE = range(5)
 # Collision rules (sim.collision): the simultaneous stop rule, or the sequential slide rule.
 STOP, SLIDE = range(2)
 
-N_OUT = 3
-"""Network outputs: left wheel, right wheel, stop (§3.1)."""
+N_OUT = layout.SHARING.n_outputs
+"""Network outputs: left wheel, right wheel, stop (§3.1; both worlds have the same)."""
 N_STATS = len(STAT_NAMES)
 """The per-world float64 statistics (swarmtai.sim.result)."""
 CULL_MARGIN = 1.0e-4

@@ -32,11 +32,6 @@ TRAIL_WINDOWS = ((0, 50, 255), (50, 150, 130), (150, 300, 50))
 """(from, to, alpha) in steps before now: the trail's three fading segments."""
 
 
-def input_names(task: Task) -> list[str]:
-    """Names of the network inputs, in input order (the task's WorldSpec; paper §3.1, §4.1)."""
-    return task.spec.input_names()
-
-
 @dataclass(frozen=True)
 class ReplaySummary:
     path: Path
@@ -137,7 +132,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
             radii=np.full(len(strips), 0.004, np.float32),
         ).partition([per_step] * len(sampled)),
     )
-    names = input_names(task)
+    names = task.spec.input_names()
     for r in range(robots):
         rec.send_columns(
             f"{prefix}/energy/robot_{r}",
