@@ -46,7 +46,8 @@ ROBOT_COLUMNS = (
 alive), then the step's scratch: wheel speeds, proposed pose, start position, and whether the
 proposed move is accepted (1.0) or not (0.0), and the cos and sin of the heading."""
 State = namedtuple("State", (*ROBOT_COLUMNS, "world", "stats"))
-"""A world's state: the robot columns, the world slots (station owner, anchor x, anchor y) and
+"""A world's state: the robot columns, the world slots (station: selected robot, anchor x and y,
+permanence, robot charged in the last station step) and
 the float64 statistics (swarmtai.sim.result.STAT_NAMES)."""
 
 SCRATCH = ROBOT_COLUMNS[5:]
@@ -54,9 +55,11 @@ SCRATCH = ROBOT_COLUMNS[5:]
 N_SCRATCH = len(SCRATCH)
 ALIVE = -1
 """The death step of a living robot; a robot that died holds the step after which it did."""
-W_OWNER, W_ANCHOR_X, W_ANCHOR_Y = range(3)
-"""Slots of the per-world state: station owner (-1.0: free) and where it began charging."""
-N_WORLD = 3
+W_OWNER, W_ANCHOR_X, W_ANCHOR_Y, W_PERMANENCE, W_CHARGED = range(5)
+"""Slots of the per-world state: the robot the station holds (-1.0: free), where it was
+selected, the steps it has been held (the original's ``permanence``, counted to the delay) and
+the robot the last station step charged (-1.0: none)."""
+N_WORLD = 5
 N_STATS = len(STAT_NAMES)
 
 LOCAL_ROBOTS = 8

@@ -67,7 +67,9 @@ from swarmtai.kernels.state import (
     N_STATS,
     W_ANCHOR_X,
     W_ANCHOR_Y,
+    W_CHARGED,
     W_OWNER,
+    W_PERMANENCE,
     array_state,
     copy_state,
     variable,
@@ -117,12 +119,19 @@ P_CHARGE_TOL = KERNEL_PARAMS.index("charge_tolerance")
 P_CHARGE_DIST = KERNEL_PARAMS.index("charge_distance")
 P_WALL_SLIDE = KERNEL_PARAMS.index("wall_slide")
 P_ROBOT_SLIDE = KERNEL_PARAMS.index("robot_slide")
+P_STA_START = KERNEL_PARAMS.index("station_ray_start")
 
 # Phases (layouts) of run_step.
 WORLD, WORLD_ARRAYS, START, THINK, COLLIDE, SETTLE = range(6)
 
 # Collision rules (sim.collision): the simultaneous stop rule, or the sequential slide rule.
 STOP, SLIDE = range(2)
+# Station rules (swarmtai.sim.params: CHARGE_SELECTS, CHARGING_INPUTS, ENERGY_ORDERS).
+NEAREST, STILL = range(2)
+INPUT_SELECTED, INPUT_CHARGED = range(2)
+CHARGE_FIRST, TOGETHER = range(2)
+FAR_SQ = 1.0e30
+"""A squared distance beyond any arena's (the station's search for the nearest robot)."""
 
 N_OUT = layout.SHARING.n_outputs
 """Network outputs: left wheel, right wheel, stop (§3.1; both worlds have the same)."""
@@ -163,6 +172,11 @@ SCALARS = (
     "grid_n",
     "sensor_period",
     "collision",
+    "charge_select",
+    "charge_delay",
+    "charging_input",
+    "energy_order",
+    "revive",
 )
 """The kernel's integer arguments, in signature order."""
 Arrays = namedtuple(
@@ -183,7 +197,8 @@ Consts = namedtuple(
     " lanes grid_n half rad wheel_base vmax dt obs_range rob_range sta_range emax"
     " drain_idle drain_motor charge_gain dt64 wheel_scale tol_sq two_r_sq limit"
     " obs_reach_sq rob_reach_sq sta_reach count_sq obs_ring rob_ring sta_ring cell_size charge_sq"
-    " sensor_period wall_slide robot_slide grid",
+    " sensor_period wall_slide robot_slide grid sta_start charge_select charge_delay"
+    " charging_input energy_order revive",
 )
 
 
@@ -356,6 +371,8 @@ def _start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: 
     S.world[W_OWNER] = -1.0
     S.world[W_ANCHOR_X] = 0.0
     S.world[W_ANCHOR_Y] = 0.0
+    S.world[W_PERMANENCE] = 0.0
+    S.world[W_CHARGED] = -1.0
     if ti.static(C.grid):
         _build_grid(A, C, S, w)
 
@@ -377,7 +394,11 @@ def _sense(
     """Sense (paper §3.1, §4.1): write robot ``r``'s readings into its input slots (``me``:
     :func:`_robot_values`): ray-cast obstacle and robot rings, then the count sensor
     (aggregation) or the station ring, energy and charging flag (sharing); a ring reads
-    ``2 d / range - 1``."""
+    ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's centre
+    and see only the station, which nothing occludes (the original's
+    ``setChargingStationSensor``); the charging flag is +1 while the station holds the robot
+    (``charging_input = selected``, the original's ``isCharging``) or if the last station step
+    charged it (``charged``)."""
     obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
     rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
     # walls, only when one is within the obstacle sensor's reach
@@ -413,11 +434,12 @@ def _sense(
     if ti.static(sharing):
         sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
         if px * px + py * py < C.sta_reach * C.sta_reach:
-            _ring(sta, A.rays, C.sta_ring, c, s, px, py, C.rad, 0.0, 0.0)
+            _ring(sta, A.rays, C.sta_ring, c, s, px, py, C.sta_start, 0.0, 0.0)
         for k in ti.static(range(SECTORS)):
             _set_input(A, C, me, STATION + k, _reading(sta[k], C.sta_range))
         _set_input(A, C, me, ENERGY, ti.cast(_reading(S.energy[r], C.emax), f32))
-        charging = ti.cast(S.world[W_OWNER], i32) == r
+        flag = W_OWNER if C.charging_input == INPUT_SELECTED else W_CHARGED
+        charging = ti.cast(S.world[flag], i32) == r
         _set_input(A, C, me, CHARGING, 1.0 if charging else -1.0)
     else:
         _set_input(A, C, me, COUNT, _reading(ti.cast(near, f32), ti.cast(C.n_robots - 1, f32)))
@@ -769,64 +791,118 @@ def _apply(A: ti.template(), C: ti.template(), S: ti.template(), w: i32):
 
 @ti.func
 def _station(A: ti.template(), C: ti.template(), S: ti.template(), w: i32) -> i32:
-    """Step 7, station (§4.1; docs/model.md): the owner keeps the station while it is alive,
-    within ``charge_distance`` of its centre and within ``charge_tolerance`` of where it began
-    charging; otherwise it is released. A free station is claimed by the lowest-index living
-    robot (not the one just released) that moved less than the tolerance this step and is
-    within the charging distance. Stores the anchor; returns the owner (-1: free)."""
+    """Step 7, station (§4.1; the original's ``StaticPointOfCharge``, docs/model.md), from the
+    positions after this step's move; returns the robot it charges in this step (-1: none).
+
+    1. Release: the held robot is released (permanence back to 0) if its centre is farther than
+       ``charge_distance`` from the station's or has drifted more than ``charge_tolerance``
+       from where it was selected (the drift is cumulative); with ``revive`` off, also if dead.
+    2. Select, if the station is free (so a robot released in 1. may be taken again at once):
+       ``nearest``, the closest robot within the charging distance, moving or not (dead too
+       with ``revive``; ties to the lower index); ``still``, the lowest-index living robot
+       within it that moved less than the tolerance in this step, not the one just released.
+       Its position now is its anchor.
+    3. Charge: the held robot is charged if it has been held more than ``charge_delay`` steps
+       before this one (``permanence > delay``), else its permanence counts up: selected in
+       step s0, its first charge is in step s0 + delay + 1."""
     owner = ti.cast(S.world[W_OWNER], i32)
     anchor_x = ti.cast(S.world[W_ANCHOR_X], f32)
     anchor_y = ti.cast(S.world[W_ANCHOR_Y], f32)
+    permanence = ti.cast(S.world[W_PERMANENCE], i32)
     released = -1
     if owner >= 0:
         ox = S.x[owner]
         oy = S.y[owner]
-        on_station = ox * ox + oy * oy <= C.charge_sq
-        moved = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
-        if not (S.death[owner] < 0 and on_station and moved <= C.tol_sq):
+        in_zone = ox * ox + oy * oy <= C.charge_sq
+        drift = (ox - anchor_x) * (ox - anchor_x) + (oy - anchor_y) * (oy - anchor_y)
+        dead = C.revive == 0 and S.death[owner] >= 0
+        if not (in_zone and drift <= C.tol_sq) or dead:
             released = owner
             owner = -1
+            permanence = 0
     if owner < 0:
+        nearest = ti.cast(FAR_SQ, f32)
         for r in range(C.n_robots):
-            if owner < 0 and r != released and S.death[r] < 0:
-                x = S.x[r]
-                y = S.y[r]
+            x = S.x[r]
+            y = S.y[r]
+            d_sq = x * x + y * y
+            if C.charge_select == NEAREST:
+                if (C.revive != 0 or S.death[r] < 0) and d_sq <= C.charge_sq and d_sq < nearest:
+                    owner = r
+                    nearest = d_sq
+            elif owner < 0 and r != released and S.death[r] < 0:
                 mx = x - S.oldx[r]
                 my = y - S.oldy[r]
-                if mx * mx + my * my < C.tol_sq and x * x + y * y <= C.charge_sq:
+                if mx * mx + my * my < C.tol_sq and d_sq <= C.charge_sq:
                     owner = r
-                    anchor_x = x
-                    anchor_y = y
+        if owner >= 0:
+            anchor_x = S.x[owner]
+            anchor_y = S.y[owner]
+    charged = -1
+    if owner >= 0:
+        if permanence > C.charge_delay:
+            charged = owner
+        else:
+            permanence += 1
+    S.world[W_OWNER] = ti.cast(owner, f64)
     S.world[W_ANCHOR_X] = ti.cast(anchor_x, f64)
     S.world[W_ANCHOR_Y] = ti.cast(anchor_y, f64)
-    return owner
+    S.world[W_PERMANENCE] = ti.cast(permanence, f64)
+    S.world[W_CHARGED] = ti.cast(charged, f64)
+    return charged
+
+
+@ti.func
+def _freeze_network(A: ti.template(), C: ti.template(), w: i32, r: i32, t: i32):
+    """Robot ``r`` of world ``w`` died in step ``t``: its node values of this step are copied
+    into the other parity's slots, so that a revived robot resumes from the state it died with
+    however its next step's parity, its recurrent links and the copy of a feedforward network
+    (:func:`_repeat_network`) read it: the reference's one memory per robot."""
+    g = w // C.n_trials
+    me = _robot_values(C, w, r)
+    cur = t % 2
+    for e in range(A.eval_start[g], A.eval_start[g + 1]):
+        node = me + 2 * A.order[e] * C.lanes
+        A.values[node + (1 - cur) * C.lanes] = A.values[node + cur * C.lanes]
 
 
 @ti.func
 def _energy(
-    A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32, owner: i32
-) -> i32:
-    """Step 8, energy (§4.1), in float64: every living robot drains ``drain_idle`` plus
-    ``drain_motor`` times its mean absolute wheel speed over vmax, per second; the owner charges
-    ``charge_rate`` per second; capped at E_max. A robot at 0 dies at step t + 1 and, if it
-    owned the station, frees it. Stores and returns the owner."""
+    A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32, charged: i32
+):
+    """Step 8, energy (§4.1), in float64. A living robot drains ``drain_idle`` plus
+    ``drain_motor`` times its mean absolute wheel speed over vmax, per second; the robot the
+    station ``charged`` gains ``charge_rate`` per second. ``charge-first`` (the original: the
+    station acts before the robots): the charge, capped at E_max, then the drain of a robot
+    whose energy is above 0; ``together``: ``min(E_max, E - drain + charge)``. A robot at 0 dies
+    at step t + 1 (its network state frozen, :func:`_freeze_network`); a dead robot lifted above
+    0 by a charge lives again (``revive``)."""
     for r in range(C.n_robots):
-        if S.death[r] < 0:
+        gain = charged == r
+        if S.death[r] < 0 or gain:
             vl64 = ti.cast(S.vl[r], f64)
             vr64 = ti.cast(S.vr[r], f64)
             speeds = (ti.abs(vl64) + ti.abs(vr64)) * C.wheel_scale
-            e_new = S.energy[r] - (C.drain_idle + C.drain_motor * speeds) * C.dt64
-            if owner == r:
-                e_new = e_new + C.charge_gain
-            e_new = ti.min(e_new, C.emax)
+            spent = (C.drain_idle + C.drain_motor * speeds) * C.dt64
+            e_new = S.energy[r]
+            if C.energy_order == CHARGE_FIRST:
+                if gain:
+                    e_new = ti.min(e_new + C.charge_gain, C.emax)
+                if e_new > 0.0:
+                    e_new = e_new - spent
+            else:  # the terms in the reference's order, so both round alike
+                e_new = e_new - spent
+                if gain:
+                    e_new = e_new + C.charge_gain
+                e_new = ti.min(e_new, C.emax)
             if e_new <= 0.0:
                 e_new = 0.0
-                S.death[r] = t + 1
-                if owner == r:
-                    owner = -1
+                if S.death[r] < 0:
+                    S.death[r] = t + 1
+                    _freeze_network(A, C, w, r, t)
+            elif S.death[r] >= 0:
+                S.death[r] = ALIVE
             S.energy[r] = e_new
-    S.world[W_OWNER] = ti.cast(owner, f64)
-    return owner
 
 
 @ti.func
@@ -836,7 +912,7 @@ def _record(
     S: ti.template(),
     w: i32,
     t: i32,
-    owner: i32,
+    charged: i32,
     sharing: ti.template(),
     trace: ti.template(),
 ):
@@ -884,7 +960,7 @@ def _record(
             for k in ti.static(range(POSE)):
                 A.tr_pose[w, t + 1, r, k] = S[k][r]
             A.tr_energy[w, t + 1, r] = S.energy[r]
-            A.tr_charge[w, t, r] = ti.cast(1 if owner == r else 0, ti.i8)
+            A.tr_charge[w, t, r] = ti.cast(1 if charged == r else 0, ti.i8)
 
 
 @ti.func
@@ -900,11 +976,11 @@ def _finish_step(
     """Steps 6-9 of world ``w``, once every robot's move is decided: apply, station, energy
     (sharing), record; then the neighbour grid is rebuilt for the next step."""
     _apply(A, C, S, w)
-    owner = -1
+    charged = -1
     if ti.static(sharing):
-        owner = _station(A, C, S, w)
-        owner = _energy(A, C, S, w, t, owner)
-    _record(A, C, S, w, t, owner, sharing, trace)
+        charged = _station(A, C, S, w)
+        _energy(A, C, S, w, t, charged)
+    _record(A, C, S, w, t, charged, sharing, trace)
     if ti.static(C.grid):
         _build_grid(A, C, S, w)
 
@@ -930,6 +1006,11 @@ def run_step(
     grid_n: i32,
     sensor_period: i32,
     collision: i32,
+    charge_select: i32,
+    charge_delay: i32,
+    charging_input: i32,
+    energy_order: i32,
+    revive: i32,
     params: ND(dtype=f64, ndim=1),
     rays: ND(dtype=f32, ndim=2),
     init_pose: ND(dtype=f32, ndim=3),
@@ -1021,10 +1102,11 @@ def run_step(
     charge_sq = ti.cast(params[P_CHARGE_DIST] * params[P_CHARGE_DIST], f32)
     wall_slide = ti.cast(params[P_WALL_SLIDE], f32)
     robot_slide = ti.cast(params[P_ROBOT_SLIDE], f32)
+    sta_start = ti.cast(params[P_STA_START], f32)
     limit = half - rad
     obs_reach_sq = (2.0 * rad + obs_range) * (2.0 * rad + obs_range)
     rob_reach_sq = (2.0 * rad + rob_range) * (2.0 * rad + rob_range)
-    sta_reach = rad + sta_range + sta_radius
+    sta_reach = sta_start + sta_range + sta_radius
     count_sq = count_range * count_range
     obs_ring = ti.static(_ring_of(0, n_obs_rays, rad))
     rob_ring = ti.static(_ring_of(SECTORS * n_obs_rays, n_rob_rays, rad))
@@ -1070,6 +1152,12 @@ def run_step(
             wall_slide=wall_slide,
             robot_slide=robot_slide,
             grid=grid,
+            sta_start=sta_start,
+            charge_select=charge_select,
+            charge_delay=charge_delay,
+            charging_input=charging_input,
+            energy_order=energy_order,
+            revive=revive,
         )
     )
     if ti.static(phase in (WORLD, WORLD_ARRAYS)):

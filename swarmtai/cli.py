@@ -64,6 +64,13 @@ def cli() -> None:
     type=click.IntRange(min=2, max=1000),
     help="Robots per arena (default: the paper's 7 / 5): how does the controller scale?",
 )
+@click.option(
+    "--set",
+    "overrides",
+    multiple=True,
+    metavar="sim.KEY=VALUE",
+    help="Evaluate under another model value, e.g. sim.charge_distance=0.02 (repeatable).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
 def evaluate(
@@ -75,16 +82,14 @@ def evaluate(
     trace_path: Path | None,
     steps: int | None,
     robots: int | None,
+    overrides: tuple[str, ...],
     as_json: bool,
     arch: str,
 ) -> None:
     """Simulate one genome on a task and report its fitness and behaviours."""
-    import dataclasses
-
     from swarmtai.evaluation import evaluate as run_evaluation
     from swarmtai.neat.genome_json import load_genome
     from swarmtai.resources import check_batch
-    from swarmtai.sim.params import SimParams
     from swarmtai.sim.taichi_sim import TaichiSimulator
     from swarmtai.tasks import check_genome, get_task
     from swarmtai.tasks.placement import load_poses, random_poses
@@ -94,7 +99,7 @@ def evaluate(
     check_genome(task, genome, genome_path)
     if trace_path is not None:
         _check_output_file(trace_path, "--trace")
-    params = SimParams() if steps is None else dataclasses.replace(SimParams(), steps=steps)
+    params = _sim_params(overrides, steps)
     check_batch(
         trials,
         task.n_robots,
@@ -137,6 +142,28 @@ def evaluate(
         shown = " ".join(f"{v:.3f}" for v in values[:6]) + (" ..." if len(values) > 6 else "")
         click.echo(f"b_{name} ({len(values)}): {shown}")
     click.echo(f"complexity: {genome.complexity}")
+
+
+def _sim_params(overrides: tuple[str, ...], steps: int | None) -> Any:
+    """The model values of ``evaluate``: the defaults with ``--set sim.KEY=VALUE`` and
+    ``--steps`` applied, each key given once, every value checked as ``evolve --set`` checks it."""
+    from swarmtai.config import parse_override
+    from swarmtai.sim.params import SimParams
+    from swarmtai.typed import section_from_dict
+
+    values: dict[str, Any] = {}
+    for item in overrides:
+        section, key, value = parse_override(item)
+        if section != "sim":
+            raise SwarmtaiError(f"--set {item}: evaluate takes only sim.KEY=VALUE")
+        if key in values:
+            raise SwarmtaiError(f"--set gives sim.{key} twice")
+        values[key] = value
+    if steps is not None:
+        if "steps" in values:
+            raise SwarmtaiError("--steps and --set sim.steps both set the steps; give one")
+        values["steps"] = steps
+    return section_from_dict(SimParams, values, "sim")
 
 
 def _check_output_file(path: Path, option: str) -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
+from swarmtai.sim.params import LEGACY_STATION, SimParams
 from swarmtai.tasks import get_task
 from swarmtai.tasks.base import harmonic_mean
 from swarmtai.tasks.placement import random_poses
@@ -54,19 +54,25 @@ def test_full_speed_dies_after_1000_steps_even_against_a_wall(make_sim) -> None:
 
 
 def test_stopped_robot_on_the_station_never_dies(make_sim) -> None:
-    sim = make_sim("sharing")
+    """Selected in step 0, charged from step 1 on (no delay): each step the charge, capped at
+    1000, then the idle drain, so it reads 999.5 after every step."""
+    sim = make_sim("sharing", dataclasses.replace(SimParams(), charge_delay=0))
     result = sim.run([compile_genome(always_stop(26))], poses_with([(0.0, 0.0, 0.3)]), trace=True)
     assert result.death_step[0, 0].tolist() == [-1, 2000, 2000, 2000, 2000]
     assert result.survivors[0, 0] == 1
-    assert np.all(result.trace.charging[0, 0, :, 0] == 1)
-    assert np.all(result.trace.energy[0, 0, :, 0] == 1000.0)  # +10 - 0.5 per step, capped
+    assert result.trace.charging[0, 0, 0, 0] == 0
+    assert np.all(result.trace.charging[0, 0, 1:, 0] == 1)
+    assert np.all(result.trace.energy[0, 0, 1:, 0] == 999.5)
 
 
 @pytest.mark.parametrize("order", [(0, 1), (1, 0)])
-def test_station_serves_one_robot_lowest_index_first(make_sim, order) -> None:
-    """With a 0.1 m charging distance two stopped robots (0.1 m apart) are both within it from
-    the start: the lower index takes it, keeps it for good, and the other one starves."""
-    sim = make_sim("sharing", dataclasses.replace(SimParams(), charge_distance=0.1))
+def test_legacy_station_serves_the_lowest_index_first(make_sim, order) -> None:
+    """swarmtai 0.1's rules (``sim.charge_select = "still"`` and the rest of LEGACY_STATION):
+    with a 0.1 m charging distance two stopped robots (0.1 m apart) are both within it from the
+    start: the lower index takes it, is charged in that very step, keeps it for good, and the
+    other one starves."""
+    legacy = dataclasses.replace(SimParams(), **LEGACY_STATION)
+    sim = make_sim("sharing", dataclasses.replace(legacy, charge_distance=0.1))
     spots = [(0.05, 0.0, 0.0), (-0.05, 0.0, 0.0)]
     first = [spots[order[0]], spots[order[1]]]
     result = sim.run([compile_genome(always_stop(26))], poses_with(first), trace=True)
@@ -89,10 +95,10 @@ def test_driving_across_the_station_gains_nothing(make_sim) -> None:
 
 
 def test_turning_in_place_on_the_station_charges(make_sim) -> None:
-    """Spinning on the spot (vl = -vr) moves the centre 0 m: the robot may charge; it drains
-    10 units/s and gains 100, so it stays full."""
-    sim = make_sim("sharing")
+    """Spinning on the spot (vl = -vr) moves the centre 0 m: the robot keeps the station; each
+    step it gains 10, capped at 1000, then drains 1 (full wheel speed): 999 after every step."""
+    sim = make_sim("sharing", dataclasses.replace(SimParams(), charge_delay=0))
     spinner = constant(26, -50.0, 50.0, -50.0)
     result = sim.run([compile_genome(spinner)], poses_with([(0.0, 0.0, 0.0)]), steps=300)
     assert result.death_step[0, 0, 0] == -1
-    assert result.final_energy[0, 0, 0] == 1000.0
+    assert result.final_energy[0, 0, 0] == pytest.approx(999.0, abs=1e-9)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from swarmtai.neat.genome import ConnectionGene, io_nodes, make_genome
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.taichi_sim import TaichiSimulator
@@ -105,3 +106,56 @@ def test_a_batch_cut_into_launches_equals_one_launch(taichi_cpu, monkeypatch, lo
 def test_launch_steps_must_be_positive(taichi_cpu) -> None:
     with pytest.raises(ValueError, match="launch_steps"):
         TaichiSimulator(get_task("sharing"), launch_steps=0)
+
+
+def feedforward(n_inputs: int, rng: np.random.Generator):
+    """Four random inputs linked to each output with random weights: no recurrent link."""
+    nodes = io_nodes(n_inputs, 3, [0.5, 0.5, -3.0])
+    sources = [rng.choice(n_inputs, size=4, replace=False) for _ in range(3)]
+    links = [
+        ConnectionGene(4 * o + k, int(i), n_inputs + o, float(rng.uniform(-2, 2)))
+        for o in range(3)
+        for k, i in enumerate(sources[o])
+    ]
+    return make_genome(n_inputs, 3, nodes, links)
+
+
+REVIVAL = dict(
+    energy_max=100.0, charge_distance=3.0, charge_tolerance=10.0, charge_delay=150, sensor_period=3
+)
+"""A station that holds the robot nearest it at the start for good (every robot is within 3 m,
+none drifts 10 m) and charges it only from step 151: it dies first (E_max 100) and revives.
+A sensor period of 3 lets the revival land on either parity of the node slots."""
+
+
+@pytest.mark.parametrize(
+    ("layout", "device"), [("robot", False), ("world", True), ("world-arrays", False)]
+)
+def test_layouts_agree_through_a_revival(taichi_cpu, monkeypatch, layout, device) -> None:
+    """A robot that dies while held and is charged back to life resumes the network state it
+    died with (recurrent and feedforward genomes) in every layout, bit for bit."""
+    import dataclasses
+
+    task = get_task("sharing")
+    params = dataclasses.replace(SimParams(), **REVIVAL)
+    rng = np.random.default_rng(5)
+    genomes = [random_complex(task.n_inputs, rng, drive=d) for d in (0.0, 1.0)]
+    genomes.append(feedforward(task.n_inputs, rng))  # copied between sensor updates
+    phenotypes = [compile_genome(g) for g in genomes]
+    poses = random_poses(3, task.n_robots, params, rng, avoid_station=True)
+    ref = TaichiSimulator(task, params).run(phenotypes, poses, steps=400, trace=True)
+    if layout == "world-arrays":
+        _state_in_arrays(monkeypatch)
+        layout = "world"
+    other = TaichiSimulator(task, params, layout=layout, device_arrays=device).run(
+        phenotypes, poses, steps=400, trace=True
+    )
+    for field in FIELDS:
+        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
+    for field in ("pose", "energy", "inputs", "outputs", "charging"):
+        assert np.array_equal(
+            getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
+        ), field
+    energy = ref.trace.energy
+    revived = (energy[:, :, 151] == 0.0) & (energy[:, :, -1] > 0.0)
+    assert revived.sum() >= 6  # in most of the 9 worlds the held robot came back

@@ -69,13 +69,14 @@ def test_count_is_centre_to_centre(make_sim) -> None:
 def test_station_energy_and_charging_inputs(make_sim) -> None:
     """At (0.5, 0). With 4 rays a sector has none straight ahead (they are at +-5.625 and
     +-16.875 deg), and facing the station every ray passes >= 0.5 sin(5.625 deg) = 0.049 m from
-    its centre: all miss. Turned by -5.625 deg, the +5.625 deg ray points at the centre:
-    d = 0.46 - 0.04 = 0.42, reading -0.16; the next ray is 11.25 deg off and misses.
+    its centre: all miss. Turned by -5.625 deg, the +5.625 deg ray points at the centre; station
+    rays start 0.01 m from the robot's centre, so d = 0.49 - 0.04 = 0.45, reading -0.1; the next
+    ray is 11.25 deg off and misses.
     Full energy reads +1."""
     facing = sense(make_sim, "sharing", [(0.5, 0.0, math.pi)], FAR_SHARE)
     assert np.allclose(facing[0, STATION : STATION + 8], 1.0)
     inputs = sense(make_sim, "sharing", [(0.5, 0.0, math.pi - math.radians(5.625))], FAR_SHARE)
-    assert np.allclose(inputs[0, STATION : STATION + 8], [-0.16, 1, 1, 1, 1, 1, 1, 1], atol=ATOL)
+    assert np.allclose(inputs[0, STATION : STATION + 8], [-0.1, 1, 1, 1, 1, 1, 1, 1], atol=ATOL)
     assert inputs[0, ENERGY] == 1.0
     assert inputs[0, CHARGING] == -1.0
     assert np.allclose(inputs[1, STATION : STATION + 8], 1.0)  # (-1, -1) is 1.41 m away

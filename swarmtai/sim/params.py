@@ -17,6 +17,7 @@ LIMITS = {
     "robot_rays": 64,
     "station_rays": 64,
     "sensor_period": 1_000_000,
+    "charge_delay": 1_000_000,
 }
 """Upper bounds of the integer parameters (the floats are bounded by being finite)."""
 
@@ -66,9 +67,37 @@ class SimParams:
     charge_rate: float = 100.0
     """Units per second while charging (§4.1)."""
     charge_tolerance: float = 0.0025
-    """A robot may begin charging only if it moved less than 2.5 mm in the step, and keeps
-    charging while it stays within 2.5 mm of where it began (original code)."""
-    collision: str = "stop"
+    """The station keeps its robot while the robot stays within 2.5 mm of where it was selected
+    (cumulative drift; the original's ``StaticPointOfCharge`` moveThreshold). With
+    ``charge_select = "still"`` a robot must also have moved less than this in the step to be
+    selected."""
+    charge_select: str = "nearest"
+    """Which robot a free station selects. ``nearest``: the closest robot within the charging
+    distance, moving or not (ties to the lower index), possibly the one released in the same
+    step (the original's ``StaticPointOfCharge``); ``still``: the lowest-index living robot
+    within the distance that moved less than ``charge_tolerance`` in the step, never the one just
+    released (swarmtai 0.1)."""
+    charge_delay: int = 0
+    """Steps a selected robot waits before its first charge: selected in step s0, it is first
+    charged in step s0 + delay + 1 (the original's ``permanence > delay``). -1 charges in the step
+    of selection (swarmtai 0.1). The original's value is not published; the default is calibrated
+    (docs/model.md, "Calibrating the station")."""
+    charging_input: str = "selected"
+    """What the charging input reports. ``selected``: +1 from the robot's selection on, delay
+    included, until it is released (the original's ``isCharging``); ``charged``: +1 only if the
+    station charged the robot in the last station step."""
+    energy_order: str = "charge-first"
+    """``charge-first``: the charge, capped at E_max, then the drain (the original: the station
+    acts before the robots); ``together``: ``min(E_max, E - drain + charge)`` (swarmtai 0.1)."""
+    revive: bool = True
+    """A dead robot can be selected (and keeps the station: it stands still) and comes back to
+    life once a charge lifts its energy above 0 (the original's ``RechargeableEpuck``). False:
+    dead robots are never selected and a dead owner is released (swarmtai 0.1)."""
+    station_ray_start: float = 0.01
+    """Station rays start this far from the robot's centre (the original's
+    ``IRBeltSensorBounds(0.01, ...)``), so within about 5 cm of the station's centre some rays
+    start inside it; 0.04 starts them on the perimeter like the other rings (swarmtai 0.1)."""
+    collision: str = "slide"
     """``stop``: a move that would overlap a wall or another robot (where it stands or where it
     moves to) is not made, for all robots at once; ``slide``: the original's Simbad response
     made deterministic, robots in index order: a blocked move slides along the wall (x
@@ -118,6 +147,7 @@ class SimParams:
             "robot_slide",
             "wall_margin",
             "min_separation",
+            "station_ray_start",
         ]
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
@@ -132,9 +162,14 @@ class SimParams:
         for name in non_negative:
             if not getattr(self, name) >= 0:
                 raise SwarmtaiError(f"sim.{name} must be >= 0, got {getattr(self, name)!r}")
-        if self.collision not in COLLISIONS:
+        for name, choices in CHOICES.items():
+            if getattr(self, name) not in choices:
+                raise SwarmtaiError(
+                    f"sim.{name} must be one of {', '.join(choices)}, got {getattr(self, name)!r}"
+                )
+        if not -1 <= self.charge_delay <= LIMITS["charge_delay"]:
             raise SwarmtaiError(
-                f"sim.collision must be one of {', '.join(COLLISIONS)}, got {self.collision!r}"
+                f"sim.charge_delay must be in -1..{LIMITS['charge_delay']}, got {self.charge_delay}"
             )
         if not self.robot_radius <= self.wall_margin < self.arena_half:
             raise SwarmtaiError(
@@ -171,7 +206,32 @@ KERNEL_PARAMS = (
     "charge_distance",
     "wall_slide",
     "robot_slide",
+    "station_ray_start",
 )
+"""The run-time parameters the kernel reads, in the order of its float64 parameter vector."""
 COLLISIONS = ("stop", "slide")
 """The collision rules; the index is the kernel's code."""
-"""The run-time parameters the kernel reads, in the order of its float64 parameter vector."""
+CHARGE_SELECTS = ("nearest", "still")
+"""The station's selection rules; the index is the kernel's code."""
+CHARGING_INPUTS = ("selected", "charged")
+"""What the charging input reports; the index is the kernel's code."""
+ENERGY_ORDERS = ("charge-first", "together")
+"""How a step's charge and drain combine; the index is the kernel's code."""
+CHOICES = {
+    "collision": COLLISIONS,
+    "charge_select": CHARGE_SELECTS,
+    "charging_input": CHARGING_INPUTS,
+    "energy_order": ENERGY_ORDERS,
+}
+"""The string parameters and their values."""
+LEGACY_STATION = {
+    "charge_select": "still",
+    "charge_delay": -1,
+    "charging_input": "charged",
+    "energy_order": "together",
+    "revive": False,
+    "station_ray_start": 0.04,
+    "collision": "stop",
+    "charge_distance": 0.005,
+}
+"""swarmtai 0.1's station, sensor and collision rules, as ``sim`` keys (docs/model.md)."""

@@ -100,17 +100,18 @@ def _ring(
     theta: float,
     angles: npt.NDArray[np.float64],
     reach: float,
-    p: SimParams,
+    start: float,
     hit: object,
 ) -> list[float]:
-    """The 8 sector readings 2 d / reach - 1 of a ring whose rays start on the perimeter."""
+    """The 8 sector readings 2 d / reach - 1 of a ring whose rays start ``start`` from the
+    robot's centre (its perimeter, or the station ring's 0.01 m)."""
     n = len(angles) // layout.SECTORS
     readings = []
     for sector in range(layout.SECTORS):
         d = reach
         for a in angles[sector * n : (sector + 1) * n]:
             ux, uy = math.cos(theta + a), math.sin(theta + a)
-            ox, oy = x + p.robot_radius * ux, y + p.robot_radius * uy
+            ox, oy = x + start * ux, y + start * uy
             d = min(d, hit(ox, oy, ux, uy))  # type: ignore[operator]
         readings.append(layout.reading(d, reach))
     return readings
@@ -132,6 +133,8 @@ class _World:
         self.readings = np.zeros((self.n, phenotype.n_inputs))
         self.owner = -1
         self.anchor = (0.0, 0.0)
+        self.permanence = 0
+        self.charged = -1
         self.angles = {
             "obstacle": layout.ray_angles(p.obstacle_rays),
             "robot": layout.ray_angles(p.robot_rays),
@@ -159,8 +162,8 @@ class _World:
                 (ray_disc(ox, oy, ux, uy, self.x[j], self.y[j], rad) for j in others), default=INF
             )
 
-        inputs = _ring(x, y, th, self.angles["obstacle"], p.obstacle_range, p, obstacle)
-        inputs += _ring(x, y, th, self.angles["robot"], p.robot_range, p, robot)
+        inputs = _ring(x, y, th, self.angles["obstacle"], p.obstacle_range, rad, obstacle)
+        inputs += _ring(x, y, th, self.angles["robot"], p.robot_range, rad, robot)
         if not self.spec.energy:
             near = sum(
                 1
@@ -173,9 +176,11 @@ class _World:
         def station(ox: float, oy: float, ux: float, uy: float) -> float:
             return ray_disc(ox, oy, ux, uy, 0.0, 0.0, p.station_radius)
 
-        inputs += _ring(x, y, th, self.angles["station"], p.station_range, p, station)
+        start = p.station_ray_start  # the station ring sees only the station, never occluded
+        inputs += _ring(x, y, th, self.angles["station"], p.station_range, start, station)
         inputs.append(layout.reading(self.energy[r], p.energy_max))
-        inputs.append(1.0 if self.owner == r else -1.0)
+        flag = self.owner if p.charging_input == "selected" else self.charged
+        inputs.append(1.0 if flag == r else -1.0)
         return inputs
 
     def step(self, t: int) -> tuple[npt.NDArray, npt.NDArray, npt.NDArray]:
@@ -288,39 +293,69 @@ class _World:
             self.x[r], self.y[r] = qx, qy
 
     def station(self, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
-        """Step 7 (§4.1, docs/model.md): the owner keeps the station while alive, within the
-        charging distance and within the tolerance of its anchor; a free station goes to the
-        lowest-index living robot (not the one just released) that moved less than the
-        tolerance this step and is within the charging distance."""
+        """Step 7 (§4.1, the original's ``StaticPointOfCharge``; see the kernel's ``_station``):
+        release the held robot if it left the charging distance or drifted more than the
+        tolerance from where it was selected (or, without ``revive``, died); a free station
+        selects the nearest robot in range (``nearest``) or the lowest-index living robot in
+        range that moved less than the tolerance in this step and was not just released
+        (``still``); the held robot is charged once its permanence exceeds the delay."""
         p = self.p
         tol_sq, station_sq = p.charge_tolerance**2, p.charge_distance**2
         released = -1
         if self.owner >= 0:
             o = self.owner
-            on_station = self.x[o] ** 2 + self.y[o] ** 2 <= station_sq
+            in_zone = self.x[o] ** 2 + self.y[o] ** 2 <= station_sq
             still = (self.x[o] - self.anchor[0]) ** 2 + (self.y[o] - self.anchor[1]) ** 2 <= tol_sq
-            if not (self.alive[o] and on_station and still):
-                released, self.owner = o, -1
+            dead = not p.revive and not self.alive[o]
+            if not (in_zone and still) or dead:
+                released, self.owner, self.permanence = o, -1, 0
         if self.owner < 0:
+            nearest = INF
             for r in range(self.n):
+                d_sq = self.x[r] ** 2 + self.y[r] ** 2
+                if p.charge_select == "nearest":
+                    if (p.revive or self.alive[r]) and d_sq <= station_sq and d_sq < nearest:
+                        self.owner, nearest = r, d_sq
+                    continue
                 moved_sq = (self.x[r] - old_x[r]) ** 2 + (self.y[r] - old_y[r]) ** 2
-                on_station = self.x[r] ** 2 + self.y[r] ** 2 <= station_sq
-                if self.alive[r] and r != released and moved_sq < tol_sq and on_station:
-                    self.owner, self.anchor = r, (self.x[r], self.y[r])
+                if self.alive[r] and r != released and moved_sq < tol_sq and d_sq <= station_sq:
+                    self.owner = r
                     break
+            if self.owner >= 0:
+                self.anchor = (self.x[self.owner], self.y[self.owner])
+        self.charged = -1
+        if self.owner >= 0:
+            if self.permanence > p.charge_delay:
+                self.charged = self.owner
+            else:
+                self.permanence += 1
 
     def energy_step(self, t: int, wheels: npt.NDArray) -> None:
-        """Step 8 (§4.1): drain, charge the owner, cap at E_max; a robot at 0 dies at step
-        t + 1 and frees the station it owned."""
+        """Step 8 (§4.1; see the kernel's ``_energy``): the charged robot gains, the living
+        drain (``charge-first``: the capped charge, then the drain of a robot above 0;
+        ``together``: min(E_max, E - drain + charge)); a robot at 0 dies at step t + 1, a dead
+        one lifted above 0 lives again."""
         p = self.p
-        for r in np.flatnonzero(self.alive).tolist():
-            gain = p.charge_rate * p.dt if self.owner == r else 0.0
+        for r in range(self.n):
+            gain = self.charged == r
+            if not (self.alive[r] or gain):
+                continue
             spent = drain(wheels[r, 0], wheels[r, 1], p)
-            self.energy[r] = min(p.energy_max, self.energy[r] - spent + gain)
-            if self.energy[r] <= 0.0:
-                self.energy[r], self.alive[r], self.death[r] = 0.0, False, t + 1
-                if self.owner == r:
-                    self.owner = -1
+            e = self.energy[r]
+            if p.energy_order == "charge-first":
+                if gain:
+                    e = min(p.energy_max, e + p.charge_rate * p.dt)
+                if e > 0.0:
+                    e -= spent
+            else:
+                e = min(p.energy_max, e - spent + (p.charge_rate * p.dt if gain else 0.0))
+            if e <= 0.0:
+                if self.alive[r]:
+                    self.alive[r], self.death[r] = False, t + 1
+                e = 0.0
+            elif not self.alive[r]:
+                self.alive[r], self.death[r] = True, -1
+            self.energy[r] = e
 
 
 def simulate(
@@ -371,8 +406,8 @@ def simulate(
                     t_energy[g, trial, t + 1] = w.energy
                     t_in[g, trial, t], t_out[g, trial, t] = inputs, outputs
                     t_charge[g, trial, t, :] = 0
-                    if w.owner >= 0:
-                        t_charge[g, trial, t, w.owner] = 1
+                    if w.charged >= 0:
+                        t_charge[g, trial, t, w.charged] = 1
             final_pose[g, trial] = np.stack([w.x, w.y, w.theta], -1)
             final_energy[g, trial] = w.energy
             death[g, trial] = w.death

@@ -22,7 +22,14 @@ import numpy.typing as npt
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
-from swarmtai.sim.params import COLLISIONS, KERNEL_PARAMS, SimParams
+from swarmtai.sim.params import (
+    CHARGE_SELECTS,
+    CHARGING_INPUTS,
+    COLLISIONS,
+    ENERGY_ORDERS,
+    KERNEL_PARAMS,
+    SimParams,
+)
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
 
 
@@ -267,6 +274,11 @@ class TaichiSimulator:
             "grid_n": grid_n,
             "sensor_period": p.sensor_period,
             "collision": COLLISIONS.index(p.collision),
+            "charge_select": CHARGE_SELECTS.index(p.charge_select),
+            "charge_delay": p.charge_delay,
+            "charging_input": CHARGING_INPUTS.index(p.charging_input),
+            "energy_order": ENERGY_ORDERS.index(p.energy_order),
+            "revive": int(p.revive),
         }
         arrays = {
             **inputs,
