@@ -867,9 +867,7 @@ def _freeze_network(A: ti.template(), C: ti.template(), w: i32, r: i32, t: i32):
 
 
 @ti.func
-def _energy(
-    A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32, charged: i32
-):
+def _energy(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32, charged: i32):
     """Step 8, energy (§4.1), in float64. A living robot drains ``drain_idle`` plus
     ``drain_motor`` times its mean absolute wheel speed over vmax, per second; the robot the
     station ``charged`` gains ``charge_rate`` per second. ``charge-first`` (the original: the

@@ -120,9 +120,13 @@ def feedforward(n_inputs: int, rng: np.random.Generator):
     return make_genome(n_inputs, 3, nodes, links)
 
 
-REVIVAL = dict(
-    energy_max=100.0, charge_distance=3.0, charge_tolerance=10.0, charge_delay=150, sensor_period=3
-)
+REVIVAL = {
+    "energy_max": 100.0,
+    "charge_distance": 3.0,
+    "charge_tolerance": 10.0,
+    "charge_delay": 150,
+    "sensor_period": 3,
+}
 """A station that holds the robot nearest it at the start for good (every robot is within 3 m,
 none drifts 10 m) and charges it only from step 151: it dies first (E_max 100) and revives.
 A sensor period of 3 lets the revival land on either parity of the node slots."""
