@@ -125,6 +125,29 @@ def files(tmp_path) -> dict[str, str]:
         (["evaluate", "{good}", "--task", "sharing", "--trials", "0"], "--trials"),
         (["evaluate", "missing.json", "--task", "sharing"], "cannot read genome file"),
         (["evaluate", "{good}", "--task", "sharing", "--arch", "tpu"], "--arch"),
+        (
+            ["evaluate", "{good}", "--task", "sharing", "--set", "sim.nope=1"],
+            "unknown key sim.nope",
+        ),
+        (["evaluate", "{good}", "--task", "sharing", "--set", "run.seed=1"], "only sim.KEY"),
+        (
+            [
+                "evaluate",
+                "{good}",
+                "--task",
+                "sharing",
+                "--set",
+                "sim.charge_delay=1",
+                "--set",
+                "sim.charge_delay=2",
+            ],
+            "twice",
+        ),
+        (["evaluate", "{good}", "--task", "sharing", "--set", "sim.charge_delay=-2"], "-1.."),
+        (
+            ["evaluate", "{good}", "--task", "sharing", "--set", "sim.steps=5", "--steps", "5"],
+            "give one",
+        ),
         (["frobnicate"], "No such command"),
     ],
 )
@@ -191,3 +214,29 @@ def test_neat_never_imports_the_simulator() -> None:
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_evaluate_set_changes_the_model(capsys, taichi_cpu, tmp_path) -> None:
+    """A robot stopped on the station's centre: with the default model it is charged and
+    survives; with a charging delay longer than its life it dies in step 2000 like the others
+    (F_s = 0.03998, every robot dead, as in test_energy's closed form)."""
+    genome = tmp_path / "stop.json"
+    save_genome(genome, always_stop(26))
+    poses = tmp_path / "poses.json"
+    start = [
+        [0.0, 0.0, 0.0],
+        [-1.0, -1.0, 0.0],
+        [-1.0, 1.0, 0.0],
+        [1.0, -1.0, 0.0],
+        [1.0, 1.0, 0.0],
+    ]
+    poses.write_text(json.dumps({"robots": start}))
+    base = ["evaluate", str(genome), "--task", "sharing", "--trials", "1", "--poses", str(poses)]
+    code, out, err = run_cli(capsys, *base, "--json")
+    assert code == 0, err
+    assert json.loads(out)["survivors"] == [1]
+    code, out, err = run_cli(capsys, *base, "--set", "sim.charge_delay=3000", "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["survivors"] == [0]
+    assert report["fitness"] == pytest.approx(0.03998, rel=1e-12)
