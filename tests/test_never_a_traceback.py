@@ -129,11 +129,14 @@ KEYS = [
     "neat.population", "neat.c3", "neat.threshold", "neat.stagnation_rule", "neat.elitism",
     "search.mode", "search.k", "search.rho", "search.behaviour",
     "sim.dt", "sim.steps", "sim.charge_distance", "sim.sensor_period", "sim.collision",
-    "sim.arena_half", "sim.robot_rays", "sim.wall_margin", "log.trajectories_every", "nosuch.key",
+    "sim.arena_half", "sim.robot_rays", "sim.wall_margin", "sim.charge_delay",
+    "sim.charge_select", "sim.charging_input", "sim.energy_order", "sim.revive",
+    "sim.station_ray_start", "log.trajectories_every", "nosuch.key",
 ]  # fmt: skip
 VALUES = st.one_of(
     st.sampled_from(["inf", "nan", "-1", "0", "1", "3", "1e308", "9" * 400, "true", '"x"',
-                     "[1, 2]", "{a = 1}", "0.5", "slide", '"shared"', "", "'", "="]),
+                     "[1, 2]", "{a = 1}", "0.5", "slide", '"shared"', "", "'", "=", "still",
+                     "charged", "together", "false", "-2"]),
     st.text(max_size=6),
 )  # fmt: skip
 
