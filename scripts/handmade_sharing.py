@@ -12,7 +12,9 @@ baseline to compare evolved controllers with. The rules, each one or two hidden 
 4. **leave** when full: with the charging input still on but the energy full, drive on, away;
 5. **park**: a robot that is not hungry and sees no station near (all sectors summed above
    ``8 - NEAR``) stops, spending the idle 5 units/s instead of 10;
-6. **keep clear** of walls and robots ahead: turn away from the nearer front-diagonal sector.
+6. **wait**: a hungry robot near the station with a robot close ahead (4 cm: the one
+   charging, as a rule) stops instead of pushing it;
+7. **keep clear** of walls and robots: turn away from the side whose sectors read nearer.
 
 Run from the repository root; it writes ``examples/sharing-handmade.json`` and prints its
 fitness and survivors over 100 trials under the default model and under swarmtai 0.1's rules:
@@ -42,8 +44,8 @@ FULL = 0.99
 NEAR = 1.0
 """The station is near when its 8 sectors sum to less than 8 - NEAR (one reads below 0)."""
 CRUISE, SLOW = 2.5, 0.9
-"""Wheel net input: CRUISE + SLOW x (front station sector): about 0.64 vmax with the station
-far ahead or unseen, 0.15 vmax touching it."""
+"""Wheel net input: CRUISE + SLOW x (front station sector): about 0.94 vmax with the station
+far ahead or unseen, 0.66 vmax touching it."""
 STEER, SEARCH = 3.0, 0.15
 """Steering towards the station while hungry, and the slow left turn that sweeps for it."""
 AVOID_FRONT, AVOID_SIDE, AVOID_ROBOT = 1.5, 2.0, 0.5
