@@ -527,8 +527,9 @@ def reproduce(
     counts = result["all"]
     click.echo(
         f"{len(result['rows'])} runs in {out / 'runs'}; the paper beside ours: "
-        f"{out / 'report' / 'paper-comparison.md'} ({counts['holds']} hold, {counts['fails']} "
-        f"fail, {counts['not testable']} not testable)"
+        f"{out / 'report' / 'paper-comparison.md'} ({counts['holds']} hold, "
+        f"{counts['contradicted']} contradicted, {counts['inconclusive']} inconclusive, "
+        f"{counts['not testable']} not testable)"
     )
 
 

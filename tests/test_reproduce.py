@@ -39,7 +39,8 @@ def test_reproduce_resumes_without_redoing_finished_runs(tmp_path: Path) -> None
     assert "| smoke-sharing | PMCNS-simple | 2 (2) | 0-1 | 2 | 12 | 2 | 3 | 150 |" in comparison
     assert "Every run finished." in comparison
     assert (out / "report" / "sharing-fitness.png").is_file()
-    assert first["all"]["holds"] + first["all"]["fails"] + first["all"]["not testable"] > 20
+    assert sum(first["all"].values()) > 20
+    assert set(first["all"]) == {"holds", "contradicted", "inconclusive", "not testable"}
     before = digests(out / "runs")
     again = reproduce(study, out, command="test")
     assert [r["status"] for r in again["rows"]] == ["skipped (complete)"] * 2

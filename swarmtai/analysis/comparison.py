@@ -1,9 +1,21 @@
 """Our runs against the paper's published numbers and claims (``paper.toml``).
 
 Every entry of :mod:`swarmtai.analysis.paper` becomes one or more :class:`Check` rows: the
-paper's value, ours, the test used and its p-value, and a verdict -- ``holds``, ``fails`` or
-``not testable`` (a method is missing, too few runs, a level no run reached, or a study whose
-sizes differ from what the number depends on). ``paper_comparison_markdown`` renders them.
+paper's value, ours, the test used and its p-value, and for two-sample and share claims the
+effect size with its interval, the smallest p the design can reach and its power
+(:mod:`swarmtai.analysis.evidence`). The verdict is one of
+
+- ``holds``: the data agree with the paper (a significant effect in its direction; a number
+  within tolerance; "no difference" or a share only where the study could have told);
+- ``contradicted``: the data go against it (a significant effect in the wrong direction, an
+  interval that excludes the paper's direction, a share the binomial test rejects, a number out
+  of tolerance);
+- ``inconclusive``: neither, because the study is underpowered or its interval covers both no
+  effect and the paper's effect (``why`` says which);
+- ``not testable``: a method is missing, too few runs, a level no run reached, or a study whose
+  sizes differ from what the number depends on.
+
+``comparison_markdown`` renders them.
 
 Fitness conventions, as the paper's: "highest fitness" is each run's highest post-evaluated
 fitness (its final best so far, §3.3's Fig. 2 and box plots); the complexity tables use the
@@ -18,15 +30,37 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 import numpy as np
+import numpy.typing as npt
 
 from swarmtai.analysis.collection import RunSet
 from swarmtai.analysis.complexity import complexity_table, least_complex_per_run
+from swarmtai.analysis.evidence import (
+    ADEQUATE_POWER,
+    LARGE_A12,
+    LARGE_SHARE_SHIFT,
+    EffectModel,
+    a12,
+    a12_interval,
+    critical_u,
+    mann_whitney_power,
+    share_interval,
+    share_power,
+    smallest_p,
+)
 from swarmtai.analysis.fitness import highest_fitness, mann_whitney, per_generation_tests
 from swarmtai.analysis.paper import Paper, PaperClaim, PaperTable, PaperValue
 from swarmtai.errors import SwarmtaiError
 from swarmtai.runs import Run
 
-HOLDS, FAILS, UNTESTABLE = "holds", "fails", "not testable"
+HOLDS, CONTRADICTED, INCONCLUSIVE, UNTESTABLE = (
+    "holds",
+    "contradicted",
+    "inconclusive",
+    "not testable",
+)
+VERDICTS = (HOLDS, CONTRADICTED, INCONCLUSIVE, UNTESTABLE)
+PAPER_RUNS = 30
+"""Runs per configuration in the paper (§3.2, §4.2)."""
 SURVIVOR = 0
 """Index of the survivor share |a_T|/N in b_simple (Eq. 7)."""
 
@@ -48,7 +82,15 @@ class Check:
     value: float | None = None
     """Our number, when one was measured (also when it is not comparable)."""
     why: str = ""
-    """Why the check is not testable."""
+    """Why the check is not testable or inconclusive."""
+    a12: float | None = None
+    """Vargha-Delaney A12 of the first method over the second (two-sample claims)."""
+    interval: tuple[float, float] | None = None
+    """The 95 % interval of A12 (bootstrap) or of the share (exact)."""
+    smallest_p: float | None = None
+    """The smallest p-value the design can reach."""
+    power: float | None = None
+    """The chance a study of this size reaches the paper's significance if its effect is true."""
 
 
 def config_value(run: Run, key: str) -> Any:
@@ -138,7 +180,7 @@ def check_value(value: PaperValue, runs: RunSet | None, level: float | None = No
         value.text,
         paper,
         f"{ours:.4g} ({how})",
-        HOLDS if agrees else FAILS,
+        HOLDS if agrees else CONTRADICTED,
         f"|ours - paper| <= {value.tolerance:g}",
         value=ours,
     )
@@ -174,8 +216,12 @@ def _summary(method: str, values: np.ndarray) -> str:
     return f"{method} median {np.median(values):.3f} ({len(values)} runs)"
 
 
-def check_claim(claim: PaperClaim, runs: RunSet | None) -> Check:
-    """Test one claim on the runs of its task (see paper.toml's header for the kinds)."""
+def check_claim(
+    claim: PaperClaim, runs: RunSet | None, rng: np.random.Generator | None = None
+) -> Check:
+    """Test one claim on the runs of its task (see paper.toml's header for the kinds); ``rng``
+    drives the bootstrap intervals and power simulations (seeded 0 when not given)."""
+    rng = np.random.default_rng(0) if rng is None else rng
     groups = [_runs_of(runs, m) for m in claim.methods]
     paper = _paper_side(claim)
     missing = [m for m, g in zip(claim.methods, groups, strict=True) if not g]
@@ -188,7 +234,7 @@ def check_claim(claim: PaperClaim, runs: RunSet | None) -> Check:
     why = unmet_requirements([r for g in groups for r in g], claim.requires)
     if why:
         return _untestable(claim, paper, why)
-    return _TESTS[claim.kind](claim, groups, paper)
+    return _TESTS[claim.kind](claim, groups, paper, rng)
 
 
 def _paper_side(claim: PaperClaim) -> str:
@@ -213,34 +259,130 @@ def _paper_side(claim: PaperClaim) -> str:
     return f"{a} concentrated where {b} is not, {alpha}"
 
 
-def _greater(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def paper_effect(claim: PaperClaim) -> EffectModel:
+    """The paper's effect for a two-sample claim: its ``paper_model`` (the spreads its figures
+    show), else the smallest A12 its own design, 30 runs against 30, calls significant at its
+    alpha: the paper's effect was at least that large."""
+    if claim.paper_model:
+        first, second = (tuple(tuple(c) for c in claim.paper_model[m]) for m in claim.methods)
+        return EffectModel(first=first, second=second)
+    alpha = claim.alpha if claim.alpha is not None else 0.05
+    return EffectModel(a12=critical_u(PAPER_RUNS, PAPER_RUNS, alpha) / PAPER_RUNS**2)
+
+
+def _two_sample(
+    claim: PaperClaim,
+    x: npt.NDArray[np.float64],
+    y: npt.NDArray[np.float64],
+    rng: np.random.Generator,
+) -> dict[str, Any]:
+    """The evidence of a claim that the first sample lies above the second: the test, A12 and
+    its interval, the smallest reachable p, the power, and the verdict with its reason."""
+    alpha = _given(claim.alpha)
+    test = mann_whitney(x, y)
+    effect = a12(x, y)
+    interval = a12_interval(x, y, rng)
+    least = smallest_p(len(x), len(y))
+    power = mann_whitney_power(paper_effect(claim), len(x), len(y), alpha, rng)
+    if test.p_value < alpha and effect > 0.5:
+        verdict, why = HOLDS, ""
+    elif (test.p_value < alpha and effect < 0.5) or interval[1] < 0.5:
+        verdict, why = CONTRADICTED, "the effect goes the other way"
+    else:
+        verdict, why = INCONCLUSIVE, _inconclusive(least, power, interval, alpha)
+    return {
+        "verdict": verdict,
+        "why": why,
+        "test": f"Mann-Whitney U = {test.statistic:g} (U of {claim.methods[0]})",
+        "p_value": test.p_value,
+        "a12": effect,
+        "interval": interval,
+        "smallest_p": least,
+        "power": power,
+    }
+
+
+def _inconclusive(least: float, power: float, interval: tuple[float, float], alpha: float) -> str:
+    if least >= alpha:
+        return (
+            f"underpowered: no outcome of this design reaches p < {alpha:g} (smallest {least:.3g})"
+        )
+    if power < ADEQUATE_POWER:
+        return (
+            f"underpowered: {power:.0%} power to reach p < {alpha:g} if the paper's effect is true"
+        )
+    return (
+        f"the A12 interval [{interval[0]:.2f}, {interval[1]:.2f}] covers both no effect and the "
+        "paper's effect"
+    )
+
+
+def _greater(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
     ha, hb = highest_fitness(ra), highest_fitness(rb)
-    test, alpha = mann_whitney(ha, hb), _given(claim.alpha)
-    if claim.kind == "no_difference":
-        ok = test.p_value >= alpha
+    ours = f"{_summary(a, ha)} vs {_summary(b, hb)}"
+    if claim.kind == "greater":
+        return Check(
+            claim.id, claim.source, claim.text, paper, ours, **_two_sample(claim, ha, hb, rng)
+        )
+    alpha = _given(claim.alpha)
+    test = mann_whitney(ha, hb)
+    effect, interval = a12(ha, hb), a12_interval(ha, hb, rng)
+    large = EffectModel(a12=LARGE_A12)
+    power = mann_whitney_power(large, len(ha), len(hb), alpha, rng)
+    small = interval[0] > 1.0 - LARGE_A12 and interval[1] < LARGE_A12
+    if test.p_value < alpha:
+        verdict, why = CONTRADICTED, "a significant difference where the paper saw none"
+    elif power >= ADEQUATE_POWER or small:
+        verdict, why = HOLDS, ""
     else:
-        ok = test.p_value < alpha and bool(np.median(ha) > np.median(hb))
+        verdict = INCONCLUSIVE
+        why = (
+            f"underpowered: {power:.0%} power to find even a large effect (A12 {LARGE_A12:g}), "
+            f"and the A12 interval [{interval[0]:.2f}, {interval[1]:.2f}] admits one"
+        )
     return Check(
         claim.id,
         claim.source,
         claim.text,
         paper,
-        f"{_summary(a, ha)} vs {_summary(b, hb)}",
-        HOLDS if ok else FAILS,
-        f"Mann-Whitney U = {test.statistic:g}",
+        ours,
+        verdict,
+        f"Mann-Whitney U = {test.statistic:g} (U of {a})",
         test.p_value,
+        why=why,
+        a12=effect,
+        interval=interval,
+        smallest_p=smallest_p(len(ha), len(hb)),
+        power=power,
     )
 
 
-def _greater_during(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def _greater_during(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     first, last, alpha = _given(claim.first), _given(claim.last), _given(claim.alpha)
     p_values, sign = per_generation_tests(groups[0], groups[1])
     if len(p_values) <= last:
         return _untestable(claim, paper, f"runs end at generation {len(p_values) - 1}")
     window = slice(first, last + 1)
     significant = (p_values[window] < alpha) & (sign[window] > 0)
+    reversed_ = (p_values[window] < alpha) & (sign[window] < 0)
     worst = float(p_values[window].max())
+    n1, n2 = len(groups[0]), len(groups[1])
+    least = smallest_p(n1, n2)
+    power = mann_whitney_power(paper_effect(claim), n1, n2, alpha, rng)
+    if significant.all():
+        verdict, why = HOLDS, ""
+    elif reversed_.any():
+        verdict, why = CONTRADICTED, "significantly below at some generations"
+    else:
+        verdict = INCONCLUSIVE
+        why = _inconclusive(least, power, (0.0, 1.0), alpha)
+        if least < alpha and power >= ADEQUATE_POWER:
+            why = f"not significant at {int((~significant).sum())} generations of the window"
     return Check(
         claim.id,
         claim.source,
@@ -248,13 +390,18 @@ def _greater_during(claim: PaperClaim, groups: list[list[Run]], paper: str) -> C
         paper,
         f"{claim.methods[0]} significantly above at {int(significant.sum())} of "
         f"{significant.size} generations",
-        HOLDS if significant.all() else FAILS,
+        verdict,
         "Mann-Whitney U per generation (largest p shown)",
         worst,
+        why=why,
+        smallest_p=least,
+        power=power,
     )
 
 
-def _below(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def _below(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     threshold = _given(claim.threshold)
     highest = highest_fitness(groups[0])
     return Check(
@@ -263,12 +410,14 @@ def _below(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
         claim.text,
         paper,
         f"highest of {len(highest)} {claim.methods[0]} runs: {highest.max():.3f}",
-        HOLDS if (highest < threshold).all() else FAILS,
+        HOLDS if (highest < threshold).all() else CONTRADICTED,
         "every run",
     )
 
 
-def _share_of_runs(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def _share_of_runs(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     from scipy.stats import binomtest
 
     threshold, share = _given(claim.threshold), _given(claim.paper_share)
@@ -277,24 +426,43 @@ def _share_of_runs(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Ch
     hits = highest < threshold if claim.below else highest >= threshold
     k, n = int(hits.sum()), len(highest)
     p = float(binomtest(k, n, share).pvalue)
+    interval = share_interval(k, n)
+    power = share_power(share, n, alpha)
+    if p < alpha:
+        verdict, why = CONTRADICTED, f"the share's interval excludes the paper's {share:.0%}"
+    elif power >= ADEQUATE_POWER:
+        verdict, why = HOLDS, ""
+    else:
+        verdict = INCONCLUSIVE
+        why = (
+            f"underpowered: {power:.0%} power to tell {share:.0%} from a share "
+            f"{LARGE_SHARE_SHIFT:.0%} away; the interval [{interval[0]:.2f}, {interval[1]:.2f}] "
+            "admits both"
+        )
     return Check(
         claim.id,
         claim.source,
         claim.text,
         paper,
         f"{k} of {n} runs ({k / n:.0%})",
-        HOLDS if p >= alpha else FAILS,
+        verdict,
         f"binomial test against {share:.0%}",
         p,
+        why=why,
+        interval=interval,
+        smallest_p=min(float(binomtest(j, n, share).pvalue) for j in (0, n)),
+        power=power,
     )
 
 
-def _simpler(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def _simpler(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
     found_a = least_complex_per_run(ra, claim.levels)
     found_b = least_complex_per_run(rb, claim.levels)
     parts: list[str] = []
-    outcomes: list[bool | None] = []
+    outcomes: list[str | None] = []
     worst = 0.0
     for level in claim.levels:
         ca = [c for c, _ in found_a[float(level)]]
@@ -303,21 +471,25 @@ def _simpler(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
             parts.append(f"{level:g}: not reached")
             outcomes.append(None)
             continue
-        ok = float(np.mean(ca)) < float(np.mean(cb))
+        below = float(np.mean(ca)) < float(np.mean(cb))
         text = f"{level:g}: {np.mean(ca):.1f} vs {np.mean(cb):.1f}"
+        outcome = HOLDS if below else CONTRADICTED
         if claim.alpha is not None:
             p = mann_whitney(ca, cb).p_value if len(ca) > 1 and len(cb) > 1 else 1.0
-            ok = ok and p < claim.alpha
             worst = max(worst, p)
             text += f" (p {p:.3g})"
+            if p >= claim.alpha:
+                outcome = INCONCLUSIVE
         parts.append(text)
-        outcomes.append(ok)
-    if any(x is False for x in outcomes):
-        verdict = FAILS
-    elif all(x is True for x in outcomes):
-        verdict = HOLDS
+        outcomes.append(outcome)
+    if CONTRADICTED in outcomes:
+        verdict, why = CONTRADICTED, "more complex at some level"
+    elif all(x == HOLDS for x in outcomes):
+        verdict, why = HOLDS, ""
+    elif all(x is None for x in outcomes) or INCONCLUSIVE not in outcomes:
+        verdict, why = UNTESTABLE, "not every level was reached"
     else:
-        verdict = UNTESTABLE
+        verdict, why = INCONCLUSIVE, "less complex, but not significantly, at some level"
     return Check(
         claim.id,
         claim.source,
@@ -327,13 +499,16 @@ def _simpler(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
         verdict,
         "Mann-Whitney U per level (largest p shown)" if claim.alpha is not None else "means",
         worst if claim.alpha is not None and any(x is not None for x in outcomes) else None,
+        why=why,
     )
 
 
-def _concentrated(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Check:
+def _concentrated(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
     from swarmtai.analysis.som import pooled_behaviours, train_map
 
-    behaviour, alpha = _given(claim.behaviour), _given(claim.alpha)
+    behaviour = _given(claim.behaviour)
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
     samples = {a: pooled_behaviours(ra, behaviour), b: pooled_behaviours(rb, behaviour)}
     som = train_map(samples)
@@ -343,17 +518,15 @@ def _concentrated(claim: PaperClaim, groups: list[list[Run]], paper: str) -> Che
         return float(som.shares(pooled_behaviours([run], behaviour))[top].sum())
 
     sa, sb = np.array([share(r) for r in ra]), np.array([share(r) for r in rb])
-    test = mann_whitney(sa, sb)
-    ok = test.p_value < alpha and bool(sa.mean() > sb.mean())
+    evidence = _two_sample(claim, sa, sb, rng)
+    evidence["test"] += " on per-run shares"
     return Check(
         claim.id,
         claim.source,
         claim.text,
         paper,
         f"share in {a}'s two main regions: {sa.mean():.1f} % vs {sb.mean():.1f} %",
-        HOLDS if ok else FAILS,
-        f"Mann-Whitney U = {test.statistic:g} on per-run shares",
-        test.p_value,
+        **evidence,
     )
 
 
@@ -368,13 +541,17 @@ _TESTS = {
 }
 
 
-def compare(paper: Paper, runs_by_task: Mapping[str, RunSet]) -> dict[str, list[Check]]:
+def compare(
+    paper: Paper, runs_by_task: Mapping[str, RunSet], seed: int = 0
+) -> dict[str, list[Check]]:
     """Every entry of ``paper`` checked against the runs of its task: ``values``, ``tables``
-    (one check per cell) and ``claims``."""
+    (one check per cell) and ``claims``; ``seed`` seeds the bootstrap and power simulations,
+    so a comparison is the same every time."""
+    rng = np.random.default_rng(seed)
     return {
         "values": [check_value(v, runs_by_task.get(v.task)) for v in paper.values],
         "tables": [c for t in paper.tables for c in check_table(t, runs_by_task.get(t.task))],
-        "claims": [check_claim(c, runs_by_task.get(c.task)) for c in paper.claims],
+        "claims": [check_claim(c, runs_by_task.get(c.task), rng) for c in paper.claims],
     }
 
 
@@ -384,7 +561,7 @@ def table_notes(paper: Paper) -> dict[str, str]:
 
 
 def verdict_counts(checks: Sequence[Check]) -> dict[str, int]:
-    return {v: sum(c.verdict == v for c in checks) for v in (HOLDS, FAILS, UNTESTABLE)}
+    return {v: sum(c.verdict == v for c in checks) for v in VERDICTS}
 
 
 def _cell(text: str) -> str:
@@ -395,7 +572,37 @@ def _p(value: float | None) -> str:
     return "" if value is None else f"{value:.3g}"
 
 
-MARK = {HOLDS: "agrees", FAILS: "differs", UNTESTABLE: "n/t"}
+def _effect(c: Check) -> str:
+    """A12 and its interval, or a share's interval."""
+    if c.interval is None:
+        return ""
+    span = f"[{c.interval[0]:.2f}, {c.interval[1]:.2f}]"
+    return span if c.a12 is None else f"{c.a12:.2f} {span}"
+
+
+VERDICT_TEXT = (
+    "How to read the verdicts. A number agrees (holds) when it is within the stated tolerance "
+    "of the paper's, and is contradicted otherwise. A claim that one method reaches higher "
+    "fitness is tested as the paper did, with a two-sided Mann-Whitney U test on each run's "
+    "highest post-evaluated fitness (per generation on the best-so-far fitness, per fitness "
+    "level on the least complexity), and reported with the Vargha-Delaney A12 (the chance that "
+    "a run of the first method beats one of the second: 0.5 is no effect, 1 complete "
+    "separation) and its 95 % bootstrap interval. It holds when the test is significant at the "
+    "paper's level in the paper's direction, and is contradicted only when the data point the "
+    "other way: significant in the wrong direction, or an A12 interval entirely below 0.5. "
+    "Anything else is inconclusive, and the row says why: the design is underpowered (the "
+    "'power' column is the chance that a study of this size would reach the paper's "
+    "significance if the paper's own effect is true, simulated from the spreads its figures "
+    "show; 'smallest p' is the best p-value the run counts allow), or the interval admits both "
+    "no effect and the paper's. A 'no difference' claim holds only when the study could have "
+    "found a large effect (A12 0.71) and did not. Shares of runs get the exact interval of the "
+    "share and a binomial test: contradicted when the test rejects the paper's share, holds "
+    "when it could have told the paper's share from one 25 points away. 'not testable' says "
+    "why a row could not be checked at all."
+)
+
+
+MARK = {HOLDS: "agrees", CONTRADICTED: "differs", INCONCLUSIVE: "?", UNTESTABLE: "n/t"}
 
 
 def _tables_markdown(cells: Sequence[Check], notes: Mapping[str, str]) -> list[str]:
@@ -436,29 +643,24 @@ def comparison_markdown(
     everything = [c for group in checks.values() for c in group]
     counts = {name: verdict_counts(group) for name, group in checks.items()}
     lines = ["# Our study beside the paper", "", *what_was_run, "", "## Summary", ""]
-    lines += ["| | holds | fails | not testable |", "|---|---|---|---|"]
+    lines += ["| | " + " | ".join(VERDICTS) + " |", "|---" * (len(VERDICTS) + 1) + "|"]
     titles = {"values": "numbers", "tables": "table cells (Tables 1-3)", "claims": "claims"}
     for name, count in counts.items():
-        lines.append(f"| {titles[name]} | {count[HOLDS]} | {count[FAILS]} | {count[UNTESTABLE]} |")
+        lines.append(f"| {titles[name]} | " + " | ".join(str(count[v]) for v in VERDICTS) + " |")
     total = verdict_counts(everything)
-    lines.append(f"| **all** | {total[HOLDS]} | {total[FAILS]} | {total[UNTESTABLE]} |")
+    lines.append("| **all** | " + " | ".join(str(total[v]) for v in VERDICTS) + " |")
+    lines += ["", VERDICT_TEXT, "", "## Claims", ""]
     lines += [
-        "",
-        "A number agrees when it is within the stated tolerance of the paper's. A claim holds "
-        "when its test agrees with the paper at the paper's significance level: Mann-Whitney U "
-        "tests (two-sided) on each run's highest post-evaluated fitness, per generation on the "
-        "best-so-far fitness, or per fitness level on the least complexity (fitness in "
-        "evolution); binomial tests for shares of runs. 'not testable' says why.",
-        "",
-        "## Claims",
-        "",
-        "| claim | source | the paper | ours | test | p | verdict |",
-        "|---|---|---|---|---|---|---|",
+        "| claim | source | the paper | ours | test | p | A12 [95 % CI] | smallest p | power "
+        "| verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in checks.get("claims", []):
+        verdict = c.verdict + (f": {c.why}" if c.why else "")
         lines.append(
             f"| {_cell(c.text)} | {c.source} | {_cell(c.paper)} | {_cell(c.ours)} | "
-            f"{_cell(c.test)} | {_p(c.p_value)} | {c.verdict} |"
+            f"{_cell(c.test)} | {_p(c.p_value)} | {_effect(c)} | {_p(c.smallest_p)} | "
+            f"{'' if c.power is None else f'{c.power:.0%}'} | {_cell(verdict)} |"
         )
     lines += ["", "## Numbers", "", "| entry | source | the paper | ours | verdict |"]
     lines.append("|---|---|---|---|---|")

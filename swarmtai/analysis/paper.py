@@ -91,6 +91,11 @@ class PaperClaim:
     paper_share: float | None = None
     levels: tuple[float, ...] = ()
     behaviour: str | None = None
+    paper_model: dict[str, Any] | None = None
+    """Per method, the paper's runs' highest fitness as a mixture of normal components
+    ``[weight, mean, sd]`` (swarmtai.analysis.evidence.EffectModel), read from its figures."""
+    model_source: str = ""
+    """How ``paper_model`` was read from the paper."""
 
 
 @dataclass(frozen=True)
@@ -159,12 +164,32 @@ def _build(data: dict[str, Any], path: Path) -> Paper:
                 f"{path.name}: {claim.id} ({claim.kind}) needs {2 if pairs else 1} methods"
                 + (f" and {', '.join(lacking)}" if lacking else "")
             )
+    for claim in paper.claims:
+        if claim.paper_model is not None:
+            _check_model(claim, path.name)
     measures = [v.measure for v in paper.values]
     measures += [c.measure for t in paper.tables for c in t.columns]
     unknown = sorted(set(measures) - set(MEASURES))
     if unknown:
         raise SwarmtaiError(f"{path.name}: unknown measures {', '.join(unknown)}")
     return paper
+
+
+def _check_model(claim: PaperClaim, where: str) -> None:
+    """A paper model names exactly the claim's methods, each a list of [weight, mean, sd]."""
+    model = claim.paper_model or {}
+    ok = isinstance(model, dict) and set(model) == set(claim.methods) and bool(claim.model_source)
+    for parts in model.values() if ok else ():
+        ok = ok and isinstance(parts, list) and len(parts) > 0
+        for part in parts if ok else ():
+            numbers = isinstance(part, list) and len(part) == 3
+            ok = numbers and all(isinstance(v, (int, float)) for v in part)
+            ok = ok and part[0] > 0 and part[2] >= 0
+    if not ok:
+        raise SwarmtaiError(
+            f"{where}: {claim.id}'s paper_model must give each of {', '.join(claim.methods)} "
+            "a list of [weight > 0, mean, sd >= 0], with a model_source"
+        )
 
 
 def paper_levels(task: str) -> list[float]:

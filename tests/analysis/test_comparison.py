@@ -11,9 +11,11 @@ from scipy.stats import mannwhitneyu
 
 from swarmtai.analysis import load_runs
 from swarmtai.analysis.comparison import (
-    FAILS,
+    CONTRADICTED,
     HOLDS,
+    INCONCLUSIVE,
     UNTESTABLE,
+    VERDICTS,
     check_claim,
     check_table,
     check_value,
@@ -105,15 +107,24 @@ def test_a_claim_that_holds(study) -> None:
     assert "Fit median 0.120 (5 runs)" in check.ours
 
 
-def test_claims_that_fail(study) -> None:
+def test_claims_the_data_contradict(study) -> None:
     like = check_claim(_claim("pmcns-simple-like-ns-simple"), study)
-    assert like.verdict == FAILS  # p = 2/252 < 0.05: a difference where the paper saw none
+    assert like.verdict == CONTRADICTED  # p = 2/252 < 0.05: a difference the paper did not see
     assert like.p_value == pytest.approx(2 / 252)
     low = check_claim(_claim("sharing-random-low"), study)
-    assert low.verdict == FAILS
+    assert low.verdict == CONTRADICTED
     assert low.ours == "highest of 1 Random runs: 0.300"
-    # direction matters: PMCNS is not above Fit here (their medians are equal)
-    assert check_claim(_claim("pmcns-simple-above-fit"), study).verdict == FAILS
+
+
+def test_no_effect_in_a_small_study_is_inconclusive(study) -> None:
+    """PMCNS is not above Fit here (equal medians), but 5 runs against 5 have about 14 % power
+    to reach p < 0.01 if the paper's effect is true: that cannot contradict the paper."""
+    check = check_claim(_claim("pmcns-simple-above-fit"), study)
+    assert check.verdict == INCONCLUSIVE
+    assert check.why.startswith("underpowered")
+    assert check.power is not None
+    assert check.power < 0.3
+    assert check.smallest_p == pytest.approx(2 / 252)
 
 
 def test_claims_that_cannot_be_tested(study) -> None:
@@ -131,7 +142,8 @@ def test_share_of_runs_is_a_binomial_test(study) -> None:
     check = check_claim(_claim("sharing-fit-no-viable"), study)  # 5 of 5 Fit runs < 0.18
     assert check.ours == "5 of 5 runs (100%)"
     assert check.p_value == pytest.approx(binomtest(5, 5, 0.3333).pvalue)
-    assert check.verdict == FAILS  # p = 0.0041 < 0.05: not the paper's 10 of 30
+    assert check.verdict == CONTRADICTED  # p = 0.0041 < 0.05: not the paper's 10 of 30
+    assert check.interval == pytest.approx((0.478, 1.0), abs=1e-3)  # exact: (0.05 ** (1/5), 1)
 
 
 def test_numbers_and_table_cells(study) -> None:
@@ -139,7 +151,7 @@ def test_numbers_and_table_cells(study) -> None:
     # ~1 % with a survivor; ours pools all 16 runs' generation 0: 5 of Fit's 10 genomes and
     # all 22 others (the synthetic default behaviour has survivors 0.5)
     share = check_value(paper.values[1], study)
-    assert share.verdict == FAILS
+    assert share.verdict == CONTRADICTED
     assert share.ours == "0.8438 (27 of 32 genomes)"
     agg = check_value(paper.values[0], None)  # no aggregation runs
     assert agg.verdict == UNTESTABLE
@@ -149,9 +161,9 @@ def test_numbers_and_table_cells(study) -> None:
     # Fit: the least complex individual >= 0.2 is generation 0's 110 in every run
     assert cells[("0.2", "complexity Fit")].ours.startswith("110 (5 of 5 runs reached 0.2)")
     assert cells[("0.2", "complexity Fit")].verdict == HOLDS  # |110 - 114.9| <= 6
-    assert cells[("0.2", "generation Fit")].verdict == FAILS  # 0 vs 65, tolerance 40
+    assert cells[("0.2", "generation Fit")].verdict == CONTRADICTED  # 0 vs 65, tolerance 40
     assert cells[("0.2", "complexity NS-simple")].ours.startswith("120 ")
-    assert cells[("0.2", "complexity NS-simple")].verdict == FAILS  # |120 - 110.5| > 6
+    assert cells[("0.2", "complexity NS-simple")].verdict == CONTRADICTED  # |120 - 110.5| > 6
     assert cells[("0.4", "complexity Fit")].verdict == UNTESTABLE  # no run reached 0.4
     assert cells[("0.4", "complexity Fit")].ours == "no run reached 0.4"
 
@@ -168,10 +180,11 @@ def test_the_comparison_says_what_holds(study) -> None:
         "| 0.2 | 65 / 0 (differs) | 21 / 0 (agrees) | 114.9 / 110 (agrees) | "
         "110.5 / 120 (differs) |" in text
     )
-    n = len(checks["claims"])
-    held = sum(c.verdict == HOLDS for c in checks["claims"])
-    failed = sum(c.verdict == FAILS for c in checks["claims"])
-    assert f"| claims | {held} | {failed} | {n - held - failed} |" in text
+    counts = [sum(c.verdict == v for c in checks["claims"]) for v in VERDICTS]
+    assert f"| claims | {' | '.join(str(k) for k in counts)} |" in text
+    assert "| holds | contradicted | inconclusive | not testable |" in text
+    assert "How to read the verdicts." in text
+    assert compare(paper, {"sharing": study}) == checks  # seeded: the same every time
 
 
 def _aggregation_runs(root: Path, preset: str, seeds: int, **kwargs) -> None:
