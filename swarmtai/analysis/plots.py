@@ -20,19 +20,56 @@ def _pyplot():
     return plt
 
 
+METHOD_COLOURS = {
+    "Fit": "tab:red",
+    "Random": "tab:gray",
+    "NS-cm": "tab:cyan",
+    "NS-cl": "tab:olive",
+    "NS-cmcl": "tab:blue",
+    "NS-simple": "tab:blue",
+    "NS-extra": "tab:cyan",
+    "PMCNS-simple": "tab:green",
+    "PMCNS-extra": "tab:olive",
+    "Scal-simple": "tab:purple",
+    "Scal-extra": "tab:pink",
+}
+"""One colour per method in every figure (a method not listed takes the next of the rest)."""
+_SPARE = ("tab:orange", "tab:brown", "black", "gold", "navy", "teal")
+
+
+def method_colour(method: str, methods: Sequence[str]) -> str:
+    """The colour of ``method``: its own, or a spare one chosen by its place among the
+    unlisted ``methods``, so that a figure's methods never share a colour."""
+    if method in METHOD_COLOURS:
+        return METHOD_COLOURS[method]
+    unlisted = [m for m in methods if m not in METHOD_COLOURS]
+    return _SPARE[unlisted.index(method) % len(_SPARE)] if method in unlisted else _SPARE[0]
+
+
+def plural(n: int, word: str) -> str:
+    """``1 run``, ``2 runs``."""
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
 def fitness_trajectories(groups: Mapping[str, Sequence[Run]], title: str = ""):
-    """Mean best-so-far post-evaluated fitness per generation, with the standard error band
-    (paper Fig. 2, 6, 11)."""
+    """Every run's best-so-far post-evaluated fitness per generation (thin lines) under its
+    method's mean and standard-error band (paper Fig. 2, 6, 11)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    methods = list(groups)
     for method, runs in groups.items():
+        colour = method_colour(method, methods)
         curves = best_so_far(runs)
         mean = np.nanmean(curves, axis=0)
         n = np.sum(~np.isnan(curves), axis=0)
         se = np.nanstd(curves, axis=0) / np.sqrt(np.maximum(n, 1))
         x = np.arange(curves.shape[1])
-        ax.plot(x, mean, label=f"{method} ({len(runs)} runs)")
-        ax.fill_between(x, mean - se, mean + se, alpha=0.2)
+        for curve in curves:
+            ax.plot(x, curve, color=colour, linewidth=0.5, alpha=0.35)
+        ax.plot(
+            x, mean, color=colour, linewidth=1.8, label=f"{method} ({plural(len(runs), 'run')})"
+        )
+        ax.fill_between(x, mean - se, mean + se, color=colour, alpha=0.2)
     ax.set_xlabel("generation")
     ax.set_ylabel("best so far (post-evaluated fitness)")
     ax.set_title(title or "Fitness trajectories")
@@ -42,11 +79,18 @@ def fitness_trajectories(groups: Mapping[str, Sequence[Run]], title: str = ""):
 
 
 def highest_fitness_boxplot(groups: Mapping[str, Sequence[Run]], title: str = ""):
-    """Box plots of each run's highest post-evaluated fitness, per method."""
+    """Box plots of each run's highest post-evaluated fitness, per method, with every run a
+    point (spread sideways evenly, no randomness)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     data = [highest_fitness(runs) for runs in groups.values()]
-    ax.boxplot(data, tick_labels=list(groups))
+    ax.boxplot(data, tick_labels=list(groups), showfliers=False)
+    methods = list(groups)
+    for i, (method, values) in enumerate(zip(methods, data, strict=True), start=1):
+        offsets = np.linspace(-0.15, 0.15, len(values)) if len(values) > 1 else np.zeros(1)
+        ax.scatter(
+            i + offsets, values, s=14, color=method_colour(method, methods), zorder=3, alpha=0.8
+        )
     ax.set_ylabel("highest post-evaluated fitness per run")
     ax.set_title(title or "Highest fitness per run")
     fig.tight_layout()

@@ -2,15 +2,17 @@
 
 Writes, per task found under RUNS_DIR (finished runs only; unfinished ones are listed):
 
-- ``TASK-fitness.png`` -- mean best-so-far post-evaluated fitness per method (Fig. 2, 6, 11);
-- ``TASK-boxplot.png`` -- each run's highest post-evaluated fitness per method;
+- ``TASK-fitness.png`` -- every run's best-so-far post-evaluated fitness (thin lines) under its
+  method's mean ± s.e. (Fig. 2, 6, 11);
+- ``TASK-boxplot.png`` -- each run's highest post-evaluated fitness per method, every run a point;
 - ``TASK-mann-whitney-generations.png`` / ``.csv`` -- per-generation Mann-Whitney p-values of
   the best so far between methods (§3.3's "from generation 5 to 40, p < 0.01");
 - ``TASK-som-BC-METHOD.png`` and ``TASK-som-BC.csv`` -- one Kohonen map per behaviour (b_cm for
   aggregation, Fig. 3; b_extra as in Fig. 9 and 12, and b_simple, for sharing) trained on every
   method's behaviours, each method's share of individuals per neuron on one shading scale;
 - ``sharing-exploration-METHOD.png`` -- the explored b_simple space (Fig. 8, 10);
-- ``TASK-highest.csv``, ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``,
+- ``TASK-highest.csv``, ``TASK-runs.csv`` (every run: seed, highest fitness, first generation at
+  each level), ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``,
   ``TASK-complexity-tests.csv``;
 - ``report.md`` -- all tables in Markdown, with the figures linked and the fitness each uses.
 
@@ -134,11 +136,38 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
         )
     return {
         "highest": highest,
+        "runs": run_rows(runs, task),
         "mann-whitney": tests,
         "mann-whitney-generations": generations,
         "complexity": complexity,
         "complexity-tests": complexity_tests,
     }
+
+
+RUN_LEVELS = {"sharing": (0.2, 0.4, 0.6, 0.8), "aggregation": (0.6, 0.7, 0.8, 0.85)}
+"""Fitness levels of the per-run table (sharing: Table 3's 0.2-0.8; aggregation: Table 2's)."""
+
+
+def run_rows(runs: RunSet, task: str) -> list[list[Any]]:
+    """One row per run: method, seed, folder, highest post-evaluated fitness, and the first
+    generation whose best fitness in evolution reaches each level (blank: never)."""
+    levels = RUN_LEVELS.get(task, (0.2, 0.4, 0.6, 0.8))
+    rows: list[list[Any]] = [
+        [
+            "method",
+            "seed",
+            "run",
+            "highest fitness",
+            *(f"first generation at {x:g}" for x in levels),
+        ]
+    ]
+    for method, members in runs.groups.items():
+        for run in members:
+            best = run.column("best_fitness")
+            firsts = [int(np.argmax(best >= x)) if (best >= x).any() else "" for x in levels]
+            highest = float(np.nanmax(run.column("best_so_far")))
+            rows.append([method, run.config["run"]["seed"], run.path.name, highest, *firsts])
+    return rows
 
 
 REPORT_MARKER = ".swarmtai-report"
@@ -178,6 +207,8 @@ def prepare_report_dir(out: Path) -> None:
 
 TITLES = {
     "highest": "Highest post-evaluated fitness per run (each run's final best so far)",
+    "runs": "Every run: its seed, its highest post-evaluated fitness and the first generation at "
+    "which its best fitness in evolution (the harmonic mean of its trials) reaches each level",
     "mann-whitney": "Mann-Whitney U tests of the highest post-evaluated fitness (two-sided)",
     "mann-whitney-generations": "Per-generation Mann-Whitney p-values of the best so far "
     "(post-evaluated, two-sided)",
@@ -223,7 +254,7 @@ def write_report(
         titles = dict(TITLES)
         figures = {
             f"{task}-fitness.png": plots.fitness_trajectories(
-                groups, f"{task}: best so far, post-evaluated (mean ± s.e.)"
+                groups, f"{task}: best so far, post-evaluated (runs; mean ± s.e.)"
             ),
             f"{task}-boxplot.png": plots.highest_fitness_boxplot(
                 groups, f"{task}: highest post-evaluated fitness per run"

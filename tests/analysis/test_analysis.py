@@ -183,3 +183,35 @@ def test_som_shares_sum_to_100_and_separate_clusters() -> None:
     assert set(np.nonzero(shares_a)[0]).isdisjoint(np.nonzero(shares_b)[0])
     again = train_map({"a": low, "b": high}, shape=(3, 3), iterations=2000, seed=1)
     assert np.array_equal(again.weights, som.weights)
+
+
+def test_the_per_run_table_by_hand(runs_dir) -> None:
+    """fit-0's best fitness in evolution is 0.7, 0.9, 0.2: it reaches 0.2, 0.4 and 0.6 in
+    generation 0 and 0.8 in generation 1; fit-1's is 0.8, 0.95; ns-0's 0.2, 0.4."""
+    from swarmtai.analysis.report import run_rows
+
+    rows = run_rows(load_runs(runs_dir, task="sharing"), "sharing")
+    assert rows[0] == [
+        "method",
+        "seed",
+        "run",
+        "highest fitness",
+        "first generation at 0.2",
+        "first generation at 0.4",
+        "first generation at 0.6",
+        "first generation at 0.8",
+    ]
+    by_run = {row[2]: row for row in rows[1:]}
+    assert by_run["fit-0"] == ["Fit", 0, "fit-0", 0.3, 0, 0, 0, 1]
+    assert by_run["fit-1"] == ["Fit", 0, "fit-1", 0.4, 0, 0, 0, 0]
+    assert by_run["ns-0"] == ["NS-simple", 0, "ns-0", 0.5, 0, 1, "", ""]
+
+
+def test_every_method_keeps_its_colour() -> None:
+    from swarmtai.analysis.plots import method_colour, plural
+
+    assert method_colour("Fit", ["Fit", "NS-simple"]) == method_colour("Fit", ["Fit"])
+    spare = [method_colour(m, ["Fit", "A", "B"]) for m in ("A", "B")]
+    assert len(set(spare)) == 2
+    assert method_colour("Fit", ["Fit"]) not in spare
+    assert (plural(1, "run"), plural(2, "run")) == ("1 run", "2 runs")
