@@ -243,7 +243,10 @@ def write_report(
             continue
         groups = runs.groups
         markdown += [f"## {task}", ""]
-        markdown += [", ".join(f"{m}: {len(rs)} runs" for m, rs in groups.items()), ""]
+        markdown += [
+            ", ".join(f"{m}: {plots.plural(len(rs), 'run')}" for m, rs in groups.items()),
+            "",
+        ]
         if runs.left_out:
             names = ", ".join(
                 f"{r.path.name} ({r.generations} of {r.config['run']['generations']} generations)"
