@@ -187,7 +187,7 @@ def experiments_path() -> Path:
     return Path(__file__).resolve().parent / "experiments.toml"
 
 
-PRESET_NAME = re.compile(r"[a-z0-9][a-z0-9-]*")
+PRESET_NAME = re.compile(r"[a-z0-9][a-z0-9-]{0,99}")
 """Preset names: lower-case letters, digits and dashes, so a default run directory
 ``runs/PRESET-sSEED`` always lies inside ``runs/``."""
 
@@ -205,7 +205,8 @@ def load_presets(path: Path | None = None) -> dict[str, dict[str, Any]]:
     for name, table in data.items():
         if not PRESET_NAME.fullmatch(name):
             raise SwarmtaiError(
-                f"{path}: preset name {name!r} must be lower-case letters, digits and dashes"
+                f"{path}: preset name {name[:40]!r}{'...' if len(name) > 40 else ''} must be "
+                "lower-case letters, digits and dashes, at most 100 of them"
             )
         if not isinstance(table, dict):
             raise SwarmtaiError(f"{path}: preset '{name}' must be a table")
@@ -264,6 +265,15 @@ def parse_override(item: str) -> tuple[str, str, Any]:
     return section, key.strip(), value
 
 
+SHORTCUTS = {
+    "run.seed": "--seed",
+    "run.generations": "--generations",
+    "neat.population": "--population",
+    "run.trials": "--trials",
+}
+"""The command-line options that stand for a key (for the message when both are given)."""
+
+
 def build_config(
     preset: str,
     overrides: Sequence[str] = (),
@@ -272,13 +282,25 @@ def build_config(
 ) -> Config:
     """Resolve a preset, apply ``--set`` overrides and shortcut options, and check it all."""
     data = resolve_preset(preset, load_presets(presets_file))
+    given: dict[str, str] = {}
+
+    def put(section: str, key: str, value: Any, how: str) -> None:
+        table = data.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise SwarmtaiError(f"[{section}] must be a table of keys")
+        target = f"{section}.{key}"
+        if target in given:
+            raise SwarmtaiError(f"{how} and {given[target]} both set {target}; give one")
+        given[target] = how
+        table[key] = value
+
     for item in overrides:
         section, key, value = parse_override(item)
-        data.setdefault(section, {})[key] = value
+        put(section, key, value, f"--set {item}")
     for target, value in (shortcuts or {}).items():
         if value is not None:
             section, key = target.split(".")
-            data.setdefault(section, {})[key] = value
+            put(section, key, value, SHORTCUTS.get(target, target))
     return Config.from_dict(data)
 
 

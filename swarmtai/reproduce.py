@@ -176,7 +176,7 @@ def reproduce(
         verdict_counts,
     )
     from swarmtai.analysis.paper import load_paper
-    from swarmtai.analysis.report import prepare_report_dir, write_report
+    from swarmtai.analysis.report import check_report_dir, write_report
     from swarmtai.fileio import write_text_atomic
     from swarmtai.runs import check_out_path
     from swarmtai.sweep import Resources, sweep
@@ -184,7 +184,7 @@ def reproduce(
     paper = load_paper()  # a broken paper.toml is found before hours of runs
     check_out_path(out)
     runs_dir, report_dir = out / "runs", out / "report"
-    prepare_report_dir(report_dir)  # a folder of the user's is refused before anything runs
+    check_report_dir(report_dir)  # a folder of the user's is refused before anything runs
     rows = sweep(
         study.presets,
         list(range(study.seeds)),

@@ -86,8 +86,10 @@ def read_npz(path: Path) -> dict[str, npt.NDArray[Any]]:
     try:
         with np.load(path, allow_pickle=False) as z:
             return {k: z[k] for k in z.files}
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        raise SwarmtaiError(f"cannot read {path}: {exc}") from exc
+    except (ValueError, zipfile.BadZipFile, EOFError) as exc:
+        raise SwarmtaiError(f"cannot read {path}: not a valid .npz file") from exc
+    except OSError as exc:
+        raise SwarmtaiError(f"cannot read {path}: {exc.strerror or exc}") from exc
 
 
 def population_path(run_dir: Path, generation: int) -> Path:
@@ -209,7 +211,7 @@ def discard_after(run_dir: Path, generation: int) -> None:
     write_text_atomic(run_dir / GENERATIONS, text)
     for folder in ("population", "best"):
         for path in sorted((run_dir / folder).glob("gen-*")):
-            if int(path.stem.split("-")[1]) > generation:
+            if GENERATION_FILE.fullmatch(path.name) and int(path.stem[4:]) > generation:
                 path.unlink()
     if generation < 0:
         (run_dir / ARCHIVE).unlink(missing_ok=True)
@@ -239,8 +241,20 @@ class Run:
         return self.generations >= int(self.config["run"]["generations"])
 
     def column(self, name: str) -> npt.NDArray[np.float64]:
-        """One field of every generation record as an array (None -> NaN)."""
-        return np.array([np.nan if r[name] is None else r[name] for r in self.records], float)
+        """One field of every generation record as an array (None -> NaN); a record without it,
+        or with something other than a number, is an error naming the file."""
+        values = []
+        for r in self.records:
+            value = r.get(name, _MISSING)
+            if value is None:
+                value = np.nan
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise SwarmtaiError(
+                    f"{self.path / GENERATIONS}: generation {r.get('generation', '?')} has no "
+                    f"number {name!r}"
+                )
+            values.append(value)
+        return np.array(values, float)
 
     def table(self) -> dict[str, npt.NDArray[Any]]:
         """The per-generation table: field name -> array (timings as ``seconds_<phase>``)."""
@@ -282,11 +296,15 @@ def read_config_file(run_dir: Path) -> dict[str, Any]:
     path = run_dir / CONFIG
     try:
         with open(path, "rb") as fh:
-            return tomllib.load(fh)
+            data = tomllib.load(fh)
     except OSError as exc:
         raise SwarmtaiError(f"{run_dir} is not a run directory (no readable {CONFIG})") from exc
     except (tomllib.TOMLDecodeError, UnicodeDecodeError, RecursionError) as exc:
         raise SwarmtaiError(f"corrupt {path}: {exc}") from exc
+    run = data.get("run")
+    if not isinstance(run, dict) or not isinstance(run.get("task"), str):
+        raise SwarmtaiError(f"{path} is not a swarmtai run's configuration (no [run] task)")
+    return data
 
 
 def load_run(path: str | Path) -> Run:
@@ -298,7 +316,18 @@ def load_run(path: str | Path) -> Run:
         archive = read_npz(archive_file)
     else:
         archive = {"behaviours": np.zeros((0, 0)), "generation": np.zeros(0, np.int64)}
-    return Run(run_dir, config, read_records(run_dir), archive)
+    records = read_records(run_dir)
+    numbers = [r.get("generation") for r in records]
+    if numbers != list(range(len(records))):
+        first = next((i for i, g in enumerate(numbers) if g != i), 0)
+        raise SwarmtaiError(
+            f"{run_dir / GENERATIONS}: record {first + 1} is generation {numbers[first]!r}, "
+            f"not {first}; the records must count the generations from 0"
+        )
+    return Run(run_dir, config, records, archive)
+
+
+_MISSING = object()
 
 
 # ---- safety: recognise, lock, validate, remove only what a run wrote -----------------------

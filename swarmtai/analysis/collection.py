@@ -60,6 +60,11 @@ class RunSet:
         return tasks.pop()
 
 
+class NoFinishedRunsError(SwarmtaiError):
+    """A folder whose runs of a task are all unfinished (or empty): nothing to analyse yet,
+    which is no fault of the files."""
+
+
 def tasks_under(folder: str | Path) -> list[str]:
     """The tasks of the runs below ``folder`` (any depth), sorted."""
     root = Path(folder)
@@ -100,7 +105,7 @@ def load_runs(folder: str | Path, *, task: str | None = None, unfinished: bool =
         groups.setdefault(method_label(run.config), []).append(run)
     if not groups:
         which = f"{task} runs" if task else "runs"
-        raise SwarmtaiError(f"no finished {which} found under {root}")
+        raise NoFinishedRunsError(f"no finished {which} found under {root}")
     _check_comparable([r for members in groups.values() for r in members])
     return RunSet(dict(sorted(groups.items())), left_out)
 

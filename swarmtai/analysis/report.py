@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.analysis.collection import RunSet, load_tasks
+from swarmtai.analysis.collection import NoFinishedRunsError, RunSet, load_tasks
 from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
@@ -191,9 +191,10 @@ def _report_folder(out: Path) -> bool:
     )
 
 
-def prepare_report_dir(out: Path) -> None:
+def check_report_dir(out: Path) -> None:
     """A report goes to a new or empty folder, or to one a report was written to before (it
-    holds the marker); any other folder holds the user's files and is refused untouched."""
+    holds the marker); any other folder holds the user's files and is refused untouched.
+    Nothing is written."""
     from swarmtai.runs import check_out_path
 
     check_out_path(out)
@@ -202,6 +203,11 @@ def prepare_report_dir(out: Path) -> None:
             f"{out} holds files that no swarmtai report wrote; give the report a new or empty "
             "folder"
         )
+
+
+def prepare_report_dir(out: Path) -> None:
+    """:func:`check_report_dir`, then mark the folder as a report's."""
+    check_report_dir(out)
     write_text_atomic(out / REPORT_MARKER, "swarmtai report\n")
 
 
@@ -233,10 +239,19 @@ def write_report(
     from swarmtai.analysis import plots
 
     root, out = Path(runs_dir), Path(out_dir)
+    check_report_dir(out)
+    by_task = load_tasks(root, unfinished=unfinished) if loaded is None else loaded
+    # everything is read before anything is written: a refused report leaves no folder; a run
+    # that cannot be read is an error, not a silently missing method
+    for result in by_task.values():
+        if isinstance(result, SwarmtaiError) and not isinstance(result, NoFinishedRunsError):
+            raise result
+    if not any(isinstance(r, RunSet) for r in by_task.values()):
+        causes = "; ".join(str(e) for e in by_task.values()) or f"no runs under {root}"
+        raise SwarmtaiError(f"nothing to report: {causes}")
     prepare_report_dir(out)
     written: list[Path] = []
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
-    by_task = load_tasks(root, unfinished=unfinished) if loaded is None else loaded
     for task, runs in by_task.items():
         if isinstance(runs, SwarmtaiError):
             markdown += [f"## {task}", "", f"Nothing to report: {runs}.", ""]

@@ -1,0 +1,135 @@
+"""Bad input found by the data-safety corpus after 0.1: each case is one ``error:`` line with
+exit code 2, and every file involved is byte-identical afterwards; a refused report creates no
+folder (README, "Your data is safe")."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from tests.test_cli import run_cli
+from tests.test_safety import interrupted_run, run_copy, tree  # noqa: F401 (fixtures)
+
+QUICK = ["--generations", "2", "--quiet", "--set", "log.rerun=false"]
+
+
+def refused(capsys, *args: str, needle: str) -> None:
+    code, _, err = run_cli(capsys, *args)
+    assert code == 2, (code, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("error: ")
+    assert needle in lines[0], lines[0]
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory, taichi_cpu) -> Path:
+    """A 2-generation smoke-sharing run."""
+    out = tmp_path_factory.mktemp("base") / "run"
+    from swarmtai.cli import main
+
+    code = 0
+    try:
+        main(["evolve", "--preset", "smoke-sharing", "--out", str(out), *QUICK])
+    except SystemExit as done:
+        code = int(done.code or 0)
+    assert code == 0
+    assert (out / "checkpoint.json").is_file()
+    return out
+
+
+def test_a_preset_section_that_is_not_a_table(capsys, tmp_path, monkeypatch) -> None:
+    """``run = 5`` with an override or a shortcut: the section is named, no TypeError."""
+    presets = tmp_path / "experiments.toml"
+    presets.write_text("[mine]\nrun = 5\n")
+    monkeypatch.setenv("SWARMTAI_EXPERIMENTS", str(presets))
+    out = tmp_path / "r"
+    for extra in (["--set", "run.post_trials=2"], ["--seed", "3"], ["--generations", "2"]):
+        refused(capsys, "evolve", "--preset", "mine", "--out", str(out), *extra, needle="[run]")
+    assert not out.exists()
+
+
+def test_two_values_for_one_key(capsys, tmp_path) -> None:
+    out = tmp_path / "r"
+    args = ["evolve", "--preset", "smoke-sharing", "--out", str(out), "--quiet"]
+    refused(capsys, *args, "--population", "10", "--set", "neat.population=12", needle="give one")
+    refused(capsys, *args, "--set", "run.seed=1", "--set", "run.seed=2", needle="both set run.seed")
+    assert not out.exists()
+
+
+def test_a_preset_name_too_long_for_a_file(capsys, tmp_path, monkeypatch) -> None:
+    name = "a" * 300
+    presets = tmp_path / "experiments.toml"
+    presets.write_text(f'[{name}]\nrun = {{ task = "sharing" }}\n')
+    monkeypatch.setenv("SWARMTAI_EXPERIMENTS", str(presets))
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, "evolve", "--preset", name, needle="at most 100")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["experiments.toml"]  # no runs/
+
+
+def test_replay_of_records_without_post_fitness(capsys, finished_run, tmp_path) -> None:
+    run = tmp_path / "run"
+    shutil.copytree(finished_run, run)
+    path = run / "generations.jsonl"
+    rows = [json.loads(line) for line in path.read_text().splitlines()]
+    rows = [{k: v for k, v in r.items() if k != "post_fitness"} for r in rows]
+    path.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    before = tree(run)
+    refused(capsys, "replay", str(run), "--rrd", str(tmp_path / "x.rrd"), needle="post_fitness")
+    assert tree(run) == before
+    assert not (tmp_path / "x.rrd").exists()
+
+
+def _break(runs: Path, how: str) -> None:
+    if how == "foreign-config":
+        other = runs / "other-tool"
+        other.mkdir()
+        (other / "config.toml").write_text("[tool]\nname = 'not ours'\n")
+    elif how == "late-start":
+        path = runs / "run" / "generations.jsonl"
+        rows = [json.loads(line) for line in path.read_text().splitlines()]
+        path.write_text(
+            "".join(json.dumps({**r, "generation": r["generation"] + 5}) + "\n" for r in rows)
+        )
+    elif how == "garbage-archive":
+        (runs / "run" / "archive.npz").write_bytes(b"garbage")
+
+
+@pytest.mark.parametrize(
+    ("how", "needle"),
+    [
+        ("foreign-config", "not a swarmtai run's configuration"),
+        ("late-start", "is generation 5, not 0"),
+        ("garbage-archive", "not a valid .npz file"),
+    ],
+)
+def test_report_refuses_unreadable_runs_and_leaves_no_folder(
+    capsys, finished_run, tmp_path, how: str, needle: str
+) -> None:
+    runs = tmp_path / "runs"
+    shutil.copytree(finished_run, runs / "run")
+    _break(runs, how)
+    before = tree(runs)
+    refused(capsys, "report", str(runs), "--out", str(tmp_path / "REP"), needle=needle)
+    assert tree(runs) == before
+    assert not (tmp_path / "REP").exists()
+
+
+def test_report_with_nothing_finished_leaves_no_folder(capsys, tmp_path) -> None:
+    (tmp_path / "runs").mkdir()
+    refused(capsys, "report", str(tmp_path / "runs"), "--out", str(tmp_path / "REP"), needle="")
+    assert not (tmp_path / "REP").exists()
+
+
+def test_resume_keeps_a_stray_file_it_did_not_write(capsys, run_copy) -> None:  # noqa: F811
+    """An interrupted run resumed (which removes what it wrote after its checkpoint): a
+    ``population/gen-abc.npz`` of the user's is neither parsed nor removed."""
+    run = run_copy
+    stray = run / "population" / "gen-abc.npz"
+    stray.write_bytes(b"mine")
+    code, _, err = run_cli(capsys, "evolve", "--resume", str(run))
+    assert code == 0, err
+    assert stray.read_bytes() == b"mine"
