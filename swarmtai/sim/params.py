@@ -50,11 +50,11 @@ class SimParams:
     station_radius: float = 0.04
     """Charging station: a disc of a robot's size at the origin, as the station sensors see it
     (§4.1; the original's station is an agent with the robots' 0.04 m bounding sphere)."""
-    charge_distance: float = 0.005
-    """A robot can charge only while its centre is within this distance of the station's
-    centre. The original code takes it as an argument whose value is not published; the default
-    is calibrated against the paper's empirical survival rate of random genomes (docs/model.md,
-    "The charging distance")."""
+    charge_distance: float = 0.015
+    """The station selects and keeps only a robot whose centre is within this distance of its
+    own. The original code takes it as an argument whose value is not published; the default is
+    calibrated at both ends of the paper's results, the survival rate of random genomes and the
+    climb of evolution (docs/model.md, "Calibrating the station")."""
     sensor_period: int = 2
     """Sensors update every this many steps and hold their readings in between; the network,
     actuators and energy run every step. The original's sensors run at 5 Hz, every other 0.1 s
@@ -77,7 +77,7 @@ class SimParams:
     step (the original's ``StaticPointOfCharge``); ``still``: the lowest-index living robot
     within the distance that moved less than ``charge_tolerance`` in the step, never the one just
     released (swarmtai 0.1)."""
-    charge_delay: int = 0
+    charge_delay: int = 5
     """Steps a selected robot waits before its first charge: selected in step s0, it is first
     charged in step s0 + delay + 1 (the original's ``permanence > delay``). -1 charges in the step
     of selection (swarmtai 0.1). The original's value is not published; the default is calibrated
