@@ -555,6 +555,15 @@ def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
         raise SwarmtaiError(f"{where}: bad NEAT state ({type(exc).__name__})") from exc
     if population.generation != g + 1:
         raise SwarmtaiError(f"{where}: NEAT state is at generation {population.generation}")
+    from swarmtai.tasks import get_task
+
+    task = get_task(config.run.task, config.run.robots)
+    if (population.n_inputs, population.n_outputs) != (task.n_inputs, task.n_outputs):
+        raise SwarmtaiError(
+            f"{where}: its population has networks of {population.n_inputs} inputs and "
+            f"{population.n_outputs} outputs; a {task.name} run needs {task.n_inputs} and "
+            f"{task.n_outputs}"
+        )
     lines = _record_lines(run_dir / GENERATIONS) if (run_dir / GENERATIONS).exists() else []
     head = lines[: g + 1]
     if len(head) < g + 1 or any(

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.test_cli import run_cli
+from tests.test_cli import EXAMPLES, run_cli
 from tests.test_safety import interrupted_run, run_copy, tree  # noqa: F401 (fixtures)
 
 QUICK = ["--generations", "2", "--quiet", "--set", "log.rerun=false"]
@@ -133,3 +133,31 @@ def test_resume_keeps_a_stray_file_it_did_not_write(capsys, run_copy) -> None:  
     code, _, err = run_cli(capsys, "evolve", "--resume", str(run))
     assert code == 0, err
     assert stray.read_bytes() == b"mine"
+
+
+@pytest.mark.parametrize(
+    ("edit", "needle"),
+    [
+        (lambda g: g["nodes"][0].update(steepness=2.0), "an input node"),
+        (lambda g: g["nodes"][26].update(steepness=1e308), "within +-1000"),
+        (lambda g: g["nodes"][27].update(steepness=-1e308), "within +-1000"),
+    ],
+)
+def test_genome_values_that_would_be_ignored_or_overflow(capsys, tmp_path, edit, needle) -> None:
+    obj = json.loads((EXAMPLES / "sharing-handmade.json").read_text())
+    edit(obj)
+    genome = tmp_path / "g.json"
+    genome.write_text(json.dumps(obj))
+    refused(capsys, "evaluate", str(genome), "--task", "sharing", "--trials", "1", needle=needle)
+
+
+def test_resume_refuses_a_population_of_another_task(capsys, run_copy) -> None:  # noqa: F811
+    """A sharing run whose checkpoint holds a 17-input (aggregation) population: refused
+    before the lock, the recording or anything else is touched."""
+    path = run_copy / "checkpoint.json"
+    checkpoint = json.loads(path.read_text())
+    checkpoint["population"]["inputs"] = 17
+    path.write_text(json.dumps(checkpoint))
+    before = tree(run_copy)
+    refused(capsys, "evolve", "--resume", str(run_copy), needle="inputs")
+    assert tree(run_copy) == before

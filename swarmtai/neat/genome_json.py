@@ -86,6 +86,11 @@ def _check_keys(obj: Any, allowed: set[str], where: str) -> None:
         raise GenomeError(f"{where}: unknown field '{unknown[0]}'")
 
 
+MAX_STEEPNESS = 1000.0
+"""The largest output steepness a genome file may give (an evolved one stays within a few
+units: NEAT4J perturbs it by U(-0.5, 0.5) at the mutation rate); beyond, float32 overflows."""
+
+
 def genome_from_dict(obj: Any) -> Genome:
     """Parse and validate a genome dictionary; raise :class:`GenomeError` on any problem."""
     _check_keys(obj, {"format", "inputs", "outputs", "nodes", "connections"}, "genome")
@@ -106,6 +111,9 @@ def genome_from_dict(obj: Any) -> Genome:
         kind = _field(raw, "kind", str, where)
         node_id = _field(raw, "id", int, where)
         if kind == "input":
+            _check_keys(
+                raw, {"id", "kind"}, f"{where} (an input node: no bias, activation or steepness)"
+            )
             nodes.append(NodeGene(node_id, "input"))
         elif kind in ("output", "hidden"):
             bias = float(_field(raw, "bias", (int, float), where))
@@ -113,6 +121,11 @@ def genome_from_dict(obj: Any) -> Genome:
             steepness = 1.0
             if version == FORMAT:
                 steepness = float(_field(raw, "steepness", (int, float), where))
+                if not abs(steepness) <= MAX_STEEPNESS:
+                    raise GenomeError(
+                        f"{where}: steepness {steepness!r} is not a number within "
+                        f"+-{MAX_STEEPNESS:g}"
+                    )
             nodes.append(NodeGene(node_id, kind, bias, activation, steepness))
         else:
             raise GenomeError(f"{where}: unknown kind '{kind}'")
