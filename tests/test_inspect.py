@@ -80,7 +80,7 @@ def test_report_leaves_unfinished_runs_out_unless_asked(capsys, tmp_path: Path) 
     code, _, err = run_cli(capsys, "report", str(root), "--out", str(tmp_path / "a"))
     assert code == 0, err
     report = (tmp_path / "a" / "report.md").read_text()
-    assert "PMCNS-simple: 1 runs" in report
+    assert "PMCNS-simple: 1 run" in report
     assert "Unfinished runs, left out: smoke-sharing-s1 (2 of 5 generations)." in report
     args = ("report", str(root), "--out", str(tmp_path / "b"), "--unfinished")
     code, _, err = run_cli(capsys, *args)
