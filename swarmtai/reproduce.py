@@ -183,6 +183,14 @@ def reproduce(
 
     paper = load_paper()  # a broken paper.toml is found before hours of runs
     check_out_path(out)
+    if out.is_dir():
+        foreign = sorted(p.name for p in out.iterdir() if p.name not in ("runs", "report"))
+        if foreign:
+            raise SwarmtaiError(
+                f"{out} holds files that are not a reproduction's ({', '.join(foreign[:3])}"
+                f"{', ...' if len(foreign) > 3 else ''}); give reproduce a new or empty folder, "
+                "or one it wrote before"
+            )
     runs_dir, report_dir = out / "runs", out / "report"
     check_report_dir(report_dir)  # a folder of the user's is refused before anything runs
     rows = sweep(

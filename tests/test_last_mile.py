@@ -161,3 +161,16 @@ def test_resume_refuses_a_population_of_another_task(capsys, run_copy) -> None: 
     before = tree(run_copy)
     refused(capsys, "evolve", "--resume", str(run_copy), needle="inputs")
     assert tree(run_copy) == before
+
+
+def test_reproduce_refuses_a_folder_of_the_users(capsys, tmp_path) -> None:
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my notes")
+    before = tree(mine)
+    refused(
+        capsys, "reproduce", "--presets", "smoke-sharing", "--seeds", "1", "--out", str(mine),
+        needle="not a reproduction's (notes.txt)",
+    )  # fmt: skip
+    assert tree(mine) == before
+    assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"]

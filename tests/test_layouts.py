@@ -18,6 +18,16 @@ from tests.genomes import random_complex
 FIELDS = ("final_pose", "final_energy", "death_step", "samples", "stats")
 
 
+def assert_same(ref, other) -> None:
+    """Two runs' results and traces are the same bit for bit (NaN where a robot was dead)."""
+    for field in FIELDS:
+        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
+    for field in ("pose", "energy", "inputs", "outputs", "charging"):
+        assert np.array_equal(
+            getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
+        ), field
+
+
 def _state_in_arrays(monkeypatch) -> None:
     """Make the world layout keep every swarm's state in the arrays (as for large swarms)."""
     from swarmtai.kernels import step
@@ -51,12 +61,7 @@ def test_layouts_agree_bit_for_bit(
     other = TaichiSimulator(task, layout=layout, device_arrays=device).run(
         phenotypes, poses, steps=steps, trace=True
     )
-    for field in FIELDS:
-        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
-    for field in ("pose", "energy", "inputs", "outputs", "charging"):
-        assert np.array_equal(
-            getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
-        ), field
+    assert_same(ref, other)
     if task.sharing:
         assert np.any(ref.death_step > 0)
 
@@ -154,12 +159,7 @@ def test_layouts_agree_through_a_revival(taichi_cpu, monkeypatch, layout, device
     other = TaichiSimulator(task, params, layout=layout, device_arrays=device).run(
         phenotypes, poses, steps=400, trace=True
     )
-    for field in FIELDS:
-        assert np.array_equal(getattr(ref, field), getattr(other, field)), field
-    for field in ("pose", "energy", "inputs", "outputs", "charging"):
-        assert np.array_equal(
-            getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
-        ), field
+    assert_same(ref, other)
     energy = ref.trace.energy
     revived = (energy[:, :, 151] == 0.0) & (energy[:, :, -1] > 0.0)
     assert revived.sum() >= 6  # in most of the 9 worlds the held robot came back
