@@ -10,8 +10,9 @@ original code publishes:
 
 :func:`random_population` measures both exactly as a run's generation 0 is evaluated: the
 initial NEAT population of seed s (``default_rng([s, 0])``) in the trials of generation 0
-(``default_rng([s, 0, 0])``, per individual unless ``run.placements = "shared"``). The charging
-distance is calibrated with it (``scripts/charge_distance_curve.py``, docs/model.md).
+(``default_rng([s, 0, 0])``, per individual unless ``run.placements = "shared"``). The station's
+charging distance and delay are calibrated with it at the lower end
+(``scripts/charge_distance_curve.py``, docs/model.md).
 """
 
 from __future__ import annotations
