@@ -119,7 +119,7 @@ BAD = {
     "wrong input count": (lambda d: d.update(inputs=3), "is 'output' but ids 0..2 are inputs"),
     "non-finite steepness": (
         lambda d: d["nodes"][3].update(steepness=float("nan")),
-        "node 3 has a non-finite steepness nan",
+        "steepness nan is not a number within",
     ),
     "missing steepness": (
         lambda d: d["nodes"][2].pop("steepness"),
