@@ -666,8 +666,9 @@ def _control_swarm(
 
 @ti.func
 def _collide(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, r: i32):
-    """Step 4: accept robot ``r``'s proposal only if it overlaps no wall and neither the
-    previous nor the proposed position of any other robot (docs/model.md, the stop rule). A
+    """Step 5, collide (the stop rule): accept robot ``r``'s proposal only if it overlaps no
+    wall and neither the previous nor the proposed position of any other robot (docs/model.md,
+    the stop rule). A
     robot that proposes to stay where it is (stopped, dead, or turning on the spot) keeps its
     place whether accepted or refused, so it is accepted without the test."""
     qx = S.qx[r]
@@ -729,8 +730,9 @@ def _free(
 
 @ti.func
 def _slide(A: ti.template(), C: ti.template(), S: ti.template(), w: i32):
-    """Step 4, ``collision = slide``: Simbad's response made deterministic (the original's
-    ``PhysicalEngine2`` with its random factors at their means), robots in index order. A robot
+    """Step 5, collide with ``collision = slide`` (the default): Simbad's response made
+    deterministic (the original's ``PhysicalEngine2`` with its random factors at their means),
+    robots in index order. A robot
     whose move is blocked has its displacement redirected: against a wall, projected on the wall
     (x ``wall_slide`` = 0.3); against a robot, its component towards that robot removed
     (x ``robot_slide`` = 0.75). If the redirected move still overlaps, the robot's translation

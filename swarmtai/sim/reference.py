@@ -263,7 +263,7 @@ class _World:
         return -1
 
     def _slide(self, proposed: list[tuple[float, float, float]]) -> None:
-        """Step 4 with ``collision = slide`` (see the kernel's ``_slide``): robots in index
+        """Step 5 with ``collision = slide`` (see the kernel's ``_slide``): robots in index
         order; a blocked move slides along the wall (x wall_slide) or loses its component
         towards the robot in the way (x robot_slide); a slide that still overlaps is dropped."""
         p = self.p
