@@ -146,24 +146,13 @@ def evaluate(
 
 def _sim_params(overrides: tuple[str, ...], steps: int | None) -> Any:
     """The model values of ``evaluate``: the defaults with ``--set sim.KEY=VALUE`` and
-    ``--steps`` applied, each key given once, every value checked as ``evolve --set`` checks it."""
-    from swarmtai.config import parse_override
+    ``--steps`` applied, checked as ``evolve --set`` checks them."""
+    from swarmtai.config import apply_overrides
     from swarmtai.sim.params import SimParams
     from swarmtai.typed import section_from_dict
 
-    values: dict[str, Any] = {}
-    for item in overrides:
-        section, key, value = parse_override(item)
-        if section != "sim":
-            raise SwarmtaiError(f"--set {item}: evaluate takes only sim.KEY=VALUE")
-        if key in values:
-            raise SwarmtaiError(f"--set gives sim.{key} twice")
-        values[key] = value
-    if steps is not None:
-        if "steps" in values:
-            raise SwarmtaiError("--steps and --set sim.steps both set the steps; give one")
-        values["steps"] = steps
-    return section_from_dict(SimParams, values, "sim")
+    data = apply_overrides({}, overrides, {"sim.steps": steps}, sections=("sim",))
+    return section_from_dict(SimParams, data.get("sim", {}), "sim")
 
 
 def _check_output_file(path: Path, option: str) -> None:

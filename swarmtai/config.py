@@ -270,27 +270,34 @@ SHORTCUTS = {
     "run.generations": "--generations",
     "neat.population": "--population",
     "run.trials": "--trials",
+    "sim.steps": "--steps",
 }
 """The command-line options that stand for a key (for the message when both are given)."""
 
 
-def build_config(
-    preset: str,
+def apply_overrides(
+    data: dict[str, Any],
     overrides: Sequence[str] = (),
     shortcuts: Mapping[str, Any] | None = None,
-    presets_file: Path | None = None,
-) -> Config:
-    """Resolve a preset, apply ``--set`` overrides and shortcut options, and check it all."""
-    data = resolve_preset(preset, load_presets(presets_file))
+    sections: Sequence[str] = tuple(SECTIONS),
+) -> dict[str, Any]:
+    """Write ``--set section.key=value`` overrides, then shortcut options (``section.key`` ->
+    value, None: not given), into the section tables of ``data``. A key given twice, by two
+    overrides or an override and a shortcut, is an error, and so is a section outside
+    ``sections`` or a section of ``data`` that is not a table."""
     given: dict[str, str] = {}
 
     def put(section: str, key: str, value: Any, how: str) -> None:
+        if section not in sections:
+            raise SwarmtaiError(f"{how}: only {', '.join(s + '.KEY' for s in sections)} here")
         table = data.setdefault(section, {})
         if not isinstance(table, dict):
             raise SwarmtaiError(f"[{section}] must be a table of keys")
         target = f"{section}.{key}"
         if target in given:
-            raise SwarmtaiError(f"{how} and {given[target]} both set {target}; give one")
+            raise SwarmtaiError(
+                f"{how} and {given[target]} both set {target}: one key given twice; give one"
+            )
         given[target] = how
         table[key] = value
 
@@ -301,7 +308,18 @@ def build_config(
         if value is not None:
             section, key = target.split(".")
             put(section, key, value, SHORTCUTS.get(target, target))
-    return Config.from_dict(data)
+    return data
+
+
+def build_config(
+    preset: str,
+    overrides: Sequence[str] = (),
+    shortcuts: Mapping[str, Any] | None = None,
+    presets_file: Path | None = None,
+) -> Config:
+    """Resolve a preset, apply ``--set`` overrides and shortcut options, and check it all."""
+    data = resolve_preset(preset, load_presets(presets_file))
+    return Config.from_dict(apply_overrides(data, overrides, shortcuts))
 
 
 def preset_summaries(presets_file: Path | None = None) -> list[tuple[str, str]]:
