@@ -224,6 +224,13 @@ CHOICES = {
     "energy_order": ENERGY_ORDERS,
 }
 """The string parameters and their values."""
+
+
+def choice_codes(params: SimParams) -> dict[str, int]:
+    """The kernel's integer code of every string parameter (its index in CHOICES)."""
+    return {name: values.index(getattr(params, name)) for name, values in CHOICES.items()}
+
+
 LEGACY_STATION = {
     "charge_select": "still",
     "charge_delay": -1,

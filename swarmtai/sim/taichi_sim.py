@@ -22,14 +22,7 @@ import numpy.typing as npt
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
-from swarmtai.sim.params import (
-    CHARGE_SELECTS,
-    CHARGING_INPUTS,
-    COLLISIONS,
-    ENERGY_ORDERS,
-    KERNEL_PARAMS,
-    SimParams,
-)
+from swarmtai.sim.params import KERNEL_PARAMS, SimParams, choice_codes
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
 
 
@@ -273,11 +266,8 @@ class TaichiSimulator:
             "lanes": lanes,
             "grid_n": grid_n,
             "sensor_period": p.sensor_period,
-            "collision": COLLISIONS.index(p.collision),
-            "charge_select": CHARGE_SELECTS.index(p.charge_select),
+            **choice_codes(p),  # collision, charge_select, charging_input, energy_order
             "charge_delay": p.charge_delay,
-            "charging_input": CHARGING_INPUTS.index(p.charging_input),
-            "energy_order": ENERGY_ORDERS.index(p.energy_order),
             "revive": int(p.revive),
         }
         arrays = {
