@@ -270,36 +270,70 @@ def paper_effect(claim: PaperClaim) -> EffectModel:
     return EffectModel(a12=critical_u(PAPER_RUNS, PAPER_RUNS, alpha) / PAPER_RUNS**2)
 
 
+def _evidence(
+    claim: PaperClaim,
+    x: npt.NDArray[np.float64],
+    y: npt.NDArray[np.float64],
+    model: EffectModel,
+    rng: np.random.Generator,
+) -> dict[str, Any]:
+    """What two samples can say: the Mann-Whitney test (U of the first), A12 and its interval,
+    the smallest reachable p and the power to find ``model``'s effect at the claim's alpha."""
+    test = mann_whitney(x, y)
+    return {
+        "test": f"Mann-Whitney U = {test.statistic:g} (U of {claim.methods[0]})",
+        "p_value": test.p_value,
+        "a12": a12(x, y),
+        "interval": a12_interval(x, y, rng),
+        "smallest_p": smallest_p(len(x), len(y)),
+        "power": mann_whitney_power(model, len(x), len(y), _given(claim.alpha), rng),
+    }
+
+
 def _two_sample(
     claim: PaperClaim,
     x: npt.NDArray[np.float64],
     y: npt.NDArray[np.float64],
     rng: np.random.Generator,
 ) -> dict[str, Any]:
-    """The evidence of a claim that the first sample lies above the second: the test, A12 and
-    its interval, the smallest reachable p, the power, and the verdict with its reason."""
+    """The evidence of a claim that the first sample lies above the second, with the verdict
+    and its reason."""
     alpha = _given(claim.alpha)
-    test = mann_whitney(x, y)
-    effect = a12(x, y)
-    interval = a12_interval(x, y, rng)
-    least = smallest_p(len(x), len(y))
-    power = mann_whitney_power(paper_effect(claim), len(x), len(y), alpha, rng)
-    if test.p_value < alpha and effect > 0.5:
+    ev = _evidence(claim, x, y, paper_effect(claim), rng)
+    p, effect, interval = ev["p_value"], ev["a12"], ev["interval"]
+    if p < alpha and effect > 0.5:
         verdict, why = HOLDS, ""
-    elif (test.p_value < alpha and effect < 0.5) or interval[1] < 0.5:
+    elif (p < alpha and effect < 0.5) or interval[1] < 0.5:
         verdict, why = CONTRADICTED, "the effect goes the other way"
     else:
-        verdict, why = INCONCLUSIVE, _inconclusive(least, power, interval, alpha)
-    return {
-        "verdict": verdict,
-        "why": why,
-        "test": f"Mann-Whitney U = {test.statistic:g} (U of {claim.methods[0]})",
-        "p_value": test.p_value,
-        "a12": effect,
-        "interval": interval,
-        "smallest_p": least,
-        "power": power,
-    }
+        verdict = INCONCLUSIVE
+        why = _inconclusive(ev["smallest_p"], ev["power"], interval, alpha)
+    return {"verdict": verdict, "why": why, **ev}
+
+
+def _no_difference(
+    claim: PaperClaim,
+    x: npt.NDArray[np.float64],
+    y: npt.NDArray[np.float64],
+    rng: np.random.Generator,
+) -> dict[str, Any]:
+    """The evidence of a claim that two samples do not differ: it holds only where the study
+    could have found a large effect (A12 LARGE_A12) and did not."""
+    alpha = _given(claim.alpha)
+    ev = _evidence(claim, x, y, EffectModel(a12=LARGE_A12), rng)
+    interval, power = ev["interval"], ev["power"]
+    small = interval[0] > 1.0 - LARGE_A12 and interval[1] < LARGE_A12
+    if ev["p_value"] < alpha:
+        verdict, why = CONTRADICTED, "a significant difference where the paper saw none"
+    elif power >= ADEQUATE_POWER or small:
+        verdict, why = HOLDS, ""
+    else:
+        verdict = INCONCLUSIVE
+        why = (
+            f"underpowered: {power:.0%} power to find even a large effect (A12 {LARGE_A12:g}), "
+            f"and the A12 interval [{interval[0]:.2f}, {interval[1]:.2f}] admits one"
+        )
+    return {"verdict": verdict, "why": why, **ev}
 
 
 def _inconclusive(least: float, power: float, interval: tuple[float, float], alpha: float) -> str:
@@ -322,42 +356,9 @@ def _greater(
 ) -> Check:
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
     ha, hb = highest_fitness(ra), highest_fitness(rb)
+    judge = _two_sample if claim.kind == "greater" else _no_difference
     ours = f"{_summary(a, ha)} vs {_summary(b, hb)}"
-    if claim.kind == "greater":
-        return Check(
-            claim.id, claim.source, claim.text, paper, ours, **_two_sample(claim, ha, hb, rng)
-        )
-    alpha = _given(claim.alpha)
-    test = mann_whitney(ha, hb)
-    effect, interval = a12(ha, hb), a12_interval(ha, hb, rng)
-    large = EffectModel(a12=LARGE_A12)
-    power = mann_whitney_power(large, len(ha), len(hb), alpha, rng)
-    small = interval[0] > 1.0 - LARGE_A12 and interval[1] < LARGE_A12
-    if test.p_value < alpha:
-        verdict, why = CONTRADICTED, "a significant difference where the paper saw none"
-    elif power >= ADEQUATE_POWER or small:
-        verdict, why = HOLDS, ""
-    else:
-        verdict = INCONCLUSIVE
-        why = (
-            f"underpowered: {power:.0%} power to find even a large effect (A12 {LARGE_A12:g}), "
-            f"and the A12 interval [{interval[0]:.2f}, {interval[1]:.2f}] admits one"
-        )
-    return Check(
-        claim.id,
-        claim.source,
-        claim.text,
-        paper,
-        ours,
-        verdict,
-        f"Mann-Whitney U = {test.statistic:g} (U of {a})",
-        test.p_value,
-        why=why,
-        a12=effect,
-        interval=interval,
-        smallest_p=smallest_p(len(ha), len(hb)),
-        power=power,
-    )
+    return Check(claim.id, claim.source, claim.text, paper, ours, **judge(claim, ha, hb, rng))
 
 
 def _greater_during(

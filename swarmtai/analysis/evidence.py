@@ -20,7 +20,6 @@ binomial test at the design's n. docs/reproduction.md explains the verdicts buil
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -142,14 +141,6 @@ class EffectModel:
         sds = np.array([s for _, _, s in parts])[pick]
         return np.clip(means + sds * rng.standard_normal(shape), 0.0, 1.0)
 
-    def expected_a12(self, rng: np.random.Generator) -> float:
-        """The model's A12 of the first method over the second."""
-        if self.a12 is not None:
-            return self.a12
-        x = self.sample(rng, (1, 2000), True)
-        y = self.sample(rng, (1, 2000), False)
-        return a12(x[0], y[0])
-
 
 def mann_whitney_power(
     model: EffectModel, n1: int, n2: int, alpha: float, rng: np.random.Generator
@@ -186,9 +177,3 @@ def share_power(share: float, n: int, alpha: float) -> float:
     """Power to tell the paper's share from one LARGE_SHARE_SHIFT away (the worse side)."""
     sides = [s for s in (share - LARGE_SHARE_SHIFT, share + LARGE_SHARE_SHIFT) if 0 <= s <= 1]
     return min(binomial_power(share, s, n, alpha) for s in sides)
-
-
-def describe_power(power: float, n: Sequence[int], alpha: float) -> str:
-    """The power sentence of a verdict."""
-    runs = " vs ".join(str(k) for k in n)
-    return f"power {power:.0%} at {runs} runs to reach p < {alpha:g}"
