@@ -217,6 +217,10 @@ def discard_after(run_dir: Path, generation: int) -> None:
         (run_dir / ARCHIVE).unlink(missing_ok=True)
 
 
+_MISSING = object()
+"""A record's field that is not there (``None`` is a field that is there, as NaN)."""
+
+
 @dataclass
 class Run:
     """A run directory read back for analysis (:func:`load_run`)."""
@@ -325,9 +329,6 @@ def load_run(path: str | Path) -> Run:
             f"not {first}; the records must count the generations from 0"
         )
     return Run(run_dir, config, records, archive)
-
-
-_MISSING = object()
 
 
 # ---- safety: recognise, lock, validate, remove only what a run wrote -----------------------
