@@ -24,29 +24,28 @@ SURVIVORS = 0
 
 
 def diagnose(run_dir: Path, every: int) -> list[dict[str, float]]:
-    files = sorted((run_dir / "population").glob("gen-*.npz"))
-    archive = np.load(run_dir / "archive.npz") if (run_dir / "archive.npz").exists() else None
+    from swarmtai.runs import load_run
+
+    run = load_run(run_dir)
+    archive = run.archive
     rows = []
-    for g, path in enumerate(files):
-        if g % every and g != len(files) - 1:
+    for g in range(run.generations):
+        if g % every and g != run.generations - 1:
             continue
-        pop = np.load(path)
+        pop = run.population(g)
         survivors = pop["behaviour_simple"][:, SURVIVORS]
         score = pop["score"]
         top = int(np.argmax(survivors))
-        percentile = 100.0 * float((score < score[top]).mean())
-        archived = 0.0
-        if archive is not None and archive["generation"].size:
-            upto = archive["generation"] <= g
-            if upto.any():
-                archived = float(archive["behaviours"][upto, SURVIVORS].max())
+        upto = archive["generation"] <= g
         rows.append(
             {
                 "generation": g,
                 "max_survivors": float(survivors.max()),
                 "share_two_or_more": float((survivors >= 0.4).mean()),
-                "novelty_percentile_of_top": percentile,
-                "archive_max_survivors": archived,
+                "novelty_percentile_of_top": 100.0 * float((score < score[top]).mean()),
+                "archive_max_survivors": (
+                    float(archive["behaviours"][upto, SURVIVORS].max()) if upto.any() else 0.0
+                ),
             }
         )
     return rows

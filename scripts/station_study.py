@@ -22,13 +22,14 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import os
 import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+from swarmtai.analysis.fitness import first_reaching
 
 LEVELS = (0.2, 0.4, 0.6, 0.8)
 PAPER = {"sharing-fit": (65, 150, 192, 213), "sharing-ns": (21, 69, 135, 192)}
@@ -46,17 +47,10 @@ def overrides(setting: str) -> list[str]:
 
 
 def records(run_dir: Path) -> list[dict]:
-    path = run_dir / "generations.jsonl"
-    if not path.exists():
-        return []
-    rows = []
-    for line in path.read_text().splitlines():
-        if line.strip():
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                break  # a line cut by a kill: the run resumes from its checkpoint
-    return rows
+    """The run's finished generations (a line cut by a kill is left out: the run resumes)."""
+    from swarmtai.runs import read_records
+
+    return read_records(run_dir)
 
 
 def done(run_dir: Path, generations: int) -> bool:
@@ -96,13 +90,6 @@ def run_one(job: tuple[str, str, int], args: argparse.Namespace) -> str:
     return f"{run_dir}: finished in {time.perf_counter() - start:.0f} s"
 
 
-def first_at(rows: list[dict], level: float) -> int | None:
-    for row in rows:
-        if row["best_fitness"] >= level:
-            return int(row["generation"])
-    return None
-
-
 def table(args: argparse.Namespace) -> None:
     out = Path(args.out)
     lines = []
@@ -112,7 +99,7 @@ def table(args: argparse.Namespace) -> None:
                 rows = records(out / setting_name(setting) / f"{preset}-s{seed}")
                 if not rows:
                     continue
-                firsts = [first_at(rows, level) for level in LEVELS]
+                firsts = first_reaching([r["best_fitness"] for r in rows], LEVELS)
                 lines.append(
                     {
                         "setting": setting_name(setting),

@@ -25,6 +25,13 @@ def highest_fitness(runs: Sequence[Run]) -> npt.NDArray[np.float64]:
     return np.array([float(np.nanmax(r.column("best_so_far"))) for r in runs])
 
 
+def first_reaching(values: npt.ArrayLike, levels: Sequence[float]) -> list[int | None]:
+    """For each level, the first generation whose value reaches it (None: never), as Table 3
+    counts generations on the best fitness in evolution."""
+    v = np.asarray(values, float)
+    return [int(np.argmax(v >= x)) if (v >= x).any() else None for x in levels]
+
+
 @dataclass(frozen=True)
 class MannWhitney:
     """A two-sided Mann-Whitney U test between two samples."""

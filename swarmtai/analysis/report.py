@@ -37,6 +37,7 @@ from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
     compare_methods,
+    first_reaching,
     highest_fitness,
     mann_whitney,
     per_generation_tests,
@@ -163,8 +164,9 @@ def run_rows(runs: RunSet, task: str) -> list[list[Any]]:
     ]
     for method, members in runs.groups.items():
         for run in members:
-            best = run.column("best_fitness")
-            firsts = [int(np.argmax(best >= x)) if (best >= x).any() else "" for x in levels]
+            firsts = [
+                "" if f is None else f for f in first_reaching(run.column("best_fitness"), levels)
+            ]
             highest = float(np.nanmax(run.column("best_so_far")))
             rows.append([method, run.config["run"]["seed"], run.path.name, highest, *firsts])
     return rows
