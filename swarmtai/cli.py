@@ -6,6 +6,8 @@ Every user error ends with one line ``error: ...`` on stderr and exit code 2.
 from __future__ import annotations
 
 import json
+import shlex
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -13,7 +15,7 @@ from typing import Any
 import click
 import numpy as np
 
-from swarmtai.errors import SwarmtaiError
+from swarmtai.errors import StoppedError, SwarmtaiError
 
 ARCH = click.option(
     "--arch",
@@ -467,11 +469,13 @@ def sweep(
 @cli.command()
 @click.option(
     "--study",
-    type=click.Choice(["paper", "quick"]),
+    type=click.Choice(["quick", "medium", "paper-size", "paper"]),
     default="quick",
     show_default=True,
-    help="paper: the 13 configurations x 30 seeds at full size; quick: the sharing contrast "
-    "(Fit, NS-simple, PMCNS-simple) reduced to about an hour on 2 cores (docs/reproduction.md).",
+    help="quick: NS-simple vs Fit on sharing, 20 seeds, sized for about an hour on 2 cores; "
+    "medium: PMCNS, scalarization and the aggregation contrast at that size; paper-size: the "
+    "central contrasts at full size, 5 seeds; paper: the 13 configurations x 30 seeds at full "
+    "size (docs/reproduction.md).",
 )
 @click.option("--seeds", type=click.IntRange(min=1, max=1000), help="Seeds 0..N-1.")
 @click.option("--presets", "presets_", multiple=True, help="Replace the study's presets.")
@@ -695,6 +699,13 @@ def main(argv: list[str] | None = None) -> None:
     except click.ClickException as exc:
         click.echo(f"error: {exc.format_message()}", err=True)
         sys.exit(2)
+    except StoppedError as exc:  # a sweep or reproduce stopped by Ctrl-C or SIGTERM
+        name = "Ctrl-C" if exc.signal == signal.SIGINT else signal.Signals(exc.signal).name
+        command = "swarmtai " + " ".join(shlex.quote(a) for a in (argv or sys.argv[1:]))
+        click.echo(
+            f"\nstopped by {name}: {exc}; to continue, run the same command: {command}", err=True
+        )
+        sys.exit(128 + exc.signal)
     except SwarmtaiError as exc:
         click.echo(f"error: {exc}", err=True)
         sys.exit(2)

@@ -15,3 +15,12 @@ class GenomeError(SwarmtaiError):
 
 class PosesError(SwarmtaiError):
     """A start-poses file or array that is not valid for the task."""
+
+
+class StoppedError(Exception):
+    """A sweep (or reproduce) stopped by Ctrl-C or SIGTERM. Its message says what was kept;
+    ``signal`` is the number of the signal, so the exit code can be 128 + signal."""
+
+    def __init__(self, message: str, signal: int) -> None:
+        super().__init__(message)
+        self.signal = signal

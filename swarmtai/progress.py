@@ -39,10 +39,25 @@ class SweepProgress:
     runs: dict[str, RunProgress]
     began: float
     done: set[str] = field(default_factory=set)
+    seconds_per_generation: float | None = None
+    """The mean time of one run's generation as stored by earlier sweeps (None: nothing
+    stored); the ETA uses it until this sweep has measured WARMUP generations per slot."""
+    slots: int = 1
+    """How many runs compute at once."""
+
+    WARMUP = 5
 
     @classmethod
-    def start(cls, names_and_budgets: list[tuple[str, int]], now: float) -> SweepProgress:
-        return cls({n: RunProgress(n, g) for n, g in names_and_budgets}, now)
+    def start(
+        cls,
+        names_and_budgets: list[tuple[str, int]],
+        now: float,
+        *,
+        seconds_per_generation: float | None = None,
+        slots: int = 1,
+    ) -> SweepProgress:
+        runs = {n: RunProgress(n, g) for n, g in names_and_budgets}
+        return cls(runs, now, seconds_per_generation=seconds_per_generation, slots=slots)
 
     def report(
         self, name: str, generation: int, best_so_far: float | None, first: int | None = None
@@ -67,14 +82,19 @@ class SweepProgress:
         return [r for n, r in self.runs.items() if n not in self.done and r.first is not None]
 
     def eta(self, now: float) -> float | None:
-        """Seconds left at the rate this sweep has computed generations so far: 0 when nothing
-        is left, None before the first generation."""
+        """Seconds left: 0 when nothing is left. At the rate this sweep has computed
+        generations once it has computed WARMUP of them per slot; before that (when Ray's start
+        and the kernels' compilation weigh on the rate) from the stored time per generation,
+        ``slots`` runs at a time; None when neither is known."""
         left = sum(r.generations - 1 - r.generation for r in self.runs.values())
         if left <= 0:
             return 0.0
         started = [r for r in self.runs.values() if r.first is not None]
         computed = sum(r.generation - (r.first or 0) + 1 for r in started)
-        if computed <= 0 or now <= self.began:
+        measured = computed > 0 and now > self.began
+        if self.seconds_per_generation is not None and computed < self.WARMUP * self.slots:
+            return left * self.seconds_per_generation / self.slots
+        if not measured:
             return None
         return left * (now - self.began) / computed
 

@@ -50,6 +50,15 @@ class Study:
     overrides: tuple[str, ...] = ()
 
 
+QUICK_SIZE = (
+    "run.generations=100",
+    "neat.population=100",
+    "run.trials=5",
+    "run.post_trials=50",
+)
+"""The quick study's size per run; docs/reproduction.md shows how it was chosen (the power of
+20 runs against 20 and the measured cost per generation)."""
+
 STUDIES = {
     "paper": Study(
         "paper",
@@ -60,17 +69,37 @@ STUDIES = {
     ),
     "quick": Study(
         "quick",
-        "a reduced study of the sharing contrast -- Fit vs NS-simple vs PMCNS-simple -- that "
-        "runs in about an hour on a 2-core CPU: 6 seeds, 200 generations, population 100, "
-        "5 trials, 50 post-evaluation trials (trials keep the paper's 2500 steps)",
-        ("sharing-fit", "sharing-ns", "sharing-pmcns"),
-        6,
+        "the paper's central contrast -- novelty search (NS-simple) against fitness-based "
+        "NEAT (Fit) on resource sharing -- sized to be able to answer in about an hour on a "
+        "2-core CPU: 20 seeds each, 100 generations, population 100, 5 trials, 50 "
+        "post-evaluation trials (trials keep the paper's 2500 steps)",
+        ("sharing-fit", "sharing-ns"),
+        20,
+        QUICK_SIZE,
+    ),
+    "medium": Study(
+        "medium",
+        "the paper's other contrasts at the quick study's size per run: PMCNS and linear "
+        "scalarization against Fit on sharing, and novelty search (NS-cmcl) against Fit on "
+        "aggregation; 10 seeds each, 200 generations, population 100, 5 trials, 50 "
+        "post-evaluation trials (about 2 hours on a 2-core CPU)",
         (
-            "run.generations=200",
-            "neat.population=100",
-            "run.trials=5",
-            "run.post_trials=50",
+            "sharing-fit",
+            "sharing-pmcns",
+            "sharing-scalarization",
+            "aggregation-fit",
+            "aggregation-ns-cmcl",
         ),
+        10,
+        ("run.generations=200", *QUICK_SIZE[1:]),
+    ),
+    "paper-size": Study(
+        "paper-size",
+        "the central contrasts at the paper's full size (population 200, 10 trials, 100 "
+        "post-evaluation trials): Fit against NS-simple on sharing (400 generations) and Fit "
+        "against NS-cmcl on aggregation (250 generations), 5 seeds each",
+        ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"),
+        5,
     ),
 }
 

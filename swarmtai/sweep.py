@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import tempfile
 import time
 from collections.abc import Sequence
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
-from swarmtai.errors import SwarmtaiError
+from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.progress import SweepProgress, duration
 
 
@@ -205,11 +206,52 @@ def sweep(
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
     threads = max(1, int(resources.cpus_per_run))
     env = {"TI_CPU_MAX_NUM_THREADS": str(threads), "ENABLE_TAICHI_HEADER_PRINT": "0"}
+    budgets = [c.run.generations for c in configs]
+    if progress_stream is not None and any(state != "new" for state in states):
+        progress_stream.write(resuming_line(specs, budgets) + "\n")
+        progress_stream.flush()
     neutral = tempfile.mkdtemp(prefix="swarmtai-ray-")
+    with StopSignals() as signals:
+        try:
+            _start_ray(ray, resources, env, neutral)
+            signals.install()  # again: ray.init puts its own crash handler on SIGTERM
+            task = ray.remote(
+                num_cpus=resources.cpus_per_run, num_gpus=resources.gpus_per_run, max_retries=2
+            )(run_one)
+            board = ray.remote(num_cpus=0)(ProgressBoard).remote()
+            futures = {
+                task.remote(c.to_dict(), str(x.run_dir.resolve()), state, resources.arch, board): x
+                for x, c, state in zip(specs, configs, states, strict=True)
+            }
+            slots = int(ray.cluster_resources().get("CPU", 1.0) // resources.cpus_per_run)
+            progress = SweepProgress.start(
+                [(x.run_dir.name, g) for x, g in zip(specs, budgets, strict=True)],
+                time.monotonic(),
+                seconds_per_generation=stored_seconds_per_generation(specs),
+                slots=max(1, min(slots, sum(state != "done" for state in states))),
+            )
+            rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
+        except KeyboardInterrupt:
+            signals.caught = signals.caught or signal.SIGINT
+        except ray.exceptions.RayError as exc:
+            if not signals.caught:  # a worker killed by the same Ctrl-C is not a failure
+                last = str(exc).strip().splitlines()[-1]
+                raise SwarmtaiError(f"a run of the sweep failed: {last}") from exc
+        finally:
+            ray.shutdown()
+            shutil.rmtree(neutral, ignore_errors=True)
+    if signals.caught:
+        raise StoppedError(kept_summary(specs, budgets), signals.caught)
+    return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
+
+
+def _start_ray(ray: Any, resources: Resources, env: dict[str, str], neutral: str) -> None:
+    """``ray.init``, locally or on the cluster at ``resources.address``, from an empty folder.
+
+    Ray's local workers start in the folder current at ray.init and put it first on sys.path:
+    started from a clone of the repository, its ./swarmtai would shadow the installed package.
+    An empty folder of our own keeps them on the installed one."""
     here = os.getcwd()
-    # Ray's local workers start in the folder current at ray.init and put it first on
-    # sys.path: started from a clone of the repository, its ./swarmtai would shadow the
-    # installed package. An empty folder of our own keeps them on the installed one.
     os.chdir(neutral)
     try:
         if resources.address is None:
@@ -218,28 +260,103 @@ def sweep(
             ray.init(address=resources.address, log_to_driver=False, runtime_env={"env_vars": env})
     finally:
         os.chdir(here)
-    try:
-        task = ray.remote(
-            num_cpus=resources.cpus_per_run, num_gpus=resources.gpus_per_run, max_retries=2
-        )(run_one)
-        board = ray.remote(num_cpus=0)(ProgressBoard).remote()
-        futures = {
-            task.remote(c.to_dict(), str(x.run_dir.resolve()), state, resources.arch, board): x
-            for x, c, state in zip(specs, configs, states, strict=True)
-        }
-        progress = SweepProgress.start(
-            [(x.run_dir.name, c.run.generations) for x, c in zip(specs, configs, strict=True)],
-            time.monotonic(),
+
+
+class StopSignals:
+    """While a sweep runs, SIGINT (Ctrl-C) and SIGTERM both stop it the same way: the handler
+    records the signal and raises KeyboardInterrupt in the driver, which shuts Ray down and
+    says what was kept (:class:`~swarmtai.errors.StoppedError`). Ray's own SIGTERM handler, which
+    prints a crash report, is replaced; the previous handlers come back on exit."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.caught = 0
+        self.previous: dict[int, Any] = {}
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if not self.caught:
+            self.caught = signum
+            raise KeyboardInterrupt
+
+    def install(self) -> None:
+        for signum in self.SIGNALS:
+            previous = signal.signal(signum, self._handle)
+            self.previous.setdefault(signum, previous)
+
+    def __enter__(self) -> StopSignals:
+        self.install()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for signum, previous in self.previous.items():
+            signal.signal(signum, previous)
+
+
+def _stored_generations(spec: RunSpec) -> int:
+    """How many generations the run directory holds (its checkpoint's), 0 for none."""
+    from swarmtai.runs import read_checkpoint
+
+    checkpoint = read_checkpoint(spec.run_dir) if spec.run_dir.is_dir() else None
+    return 0 if checkpoint is None else int(checkpoint["generation"]) + 1
+
+
+def _listing(values: Sequence[int], most: int = 6) -> str:
+    """``149``, ``149 and 139``, ``149, 139 and 12``, or the first ``most`` and a count."""
+    text = [str(v) for v in values]
+    if len(text) > most:
+        return ", ".join(text[:most]) + f" and {len(text) - most} more"
+    return text[0] if len(text) == 1 else ", ".join(text[:-1]) + " and " + text[-1]
+
+
+def _counts(specs: Sequence[RunSpec], budgets: Sequence[int]) -> tuple[int, list[int], int]:
+    """Finished runs, the last finished generation of each partial run, runs not started."""
+    stored = [_stored_generations(x) for x in specs]
+    done = sum(g >= b for g, b in zip(stored, budgets, strict=True))
+    partial = [g - 1 for g, b in zip(stored, budgets, strict=True) if 0 < g < b]
+    return done, partial, sum(g == 0 for g in stored)
+
+
+def _phrase(count: int, word: str) -> str:
+    return f"{count} {word}" if count == 1 else f"{count} {word}s"
+
+
+def resuming_line(specs: Sequence[RunSpec], budgets: Sequence[int]) -> str:
+    """``resuming: 2 done, 2 partial (stopped after generations 149 and 139), 36 not
+    started``."""
+    done, partial, new = _counts(specs, budgets)
+    plural = "s" if len(partial) > 1 else ""
+    at = f" (stopped after generation{plural} {_listing(partial)})" if partial else ""
+    return f"resuming: {done} done, {len(partial)} partial{at}, {new} not started"
+
+
+def kept_summary(specs: Sequence[RunSpec], budgets: Sequence[int]) -> str:
+    """What a stopped sweep kept: ``2 runs finished, 2 stopped after generations 149 and 139
+    (kept), 36 not started``; every stored generation is kept and a restart continues it."""
+    done, partial, new = _counts(specs, budgets)
+    parts = [f"{_phrase(done, 'run')} finished"]
+    if partial:
+        parts.append(
+            f"{len(partial)} stopped after generation{'s' if len(partial) > 1 else ''} "
+            f"{_listing(partial)} (kept)"
         )
-        try:
-            rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
-        except ray.exceptions.RayError as exc:
-            last = str(exc).strip().splitlines()[-1]
-            raise SwarmtaiError(f"a run of the sweep failed: {last}") from exc
-    finally:
-        ray.shutdown()
-        shutil.rmtree(neutral, ignore_errors=True)
-    return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
+    parts.append(f"{new} not started")
+    return ", ".join(parts)
+
+
+def stored_seconds_per_generation(specs: Sequence[RunSpec]) -> float | None:
+    """The mean time of the generations already stored in the runs (generation 0, which holds
+    the kernels' compilation, left out): what a restarted sweep's first ETA is computed from."""
+    from swarmtai.runs import read_records
+
+    seconds = [
+        float(r["seconds"]["total"])
+        for x in specs
+        if _stored_generations(x) > 0
+        for r in read_records(x.run_dir)
+        if int(r["generation"]) > 0
+    ]
+    return sum(seconds) / len(seconds) if seconds else None
 
 
 def _wait(

@@ -35,3 +35,20 @@ def test_a_sweep_with_nothing_left_has_no_eta_to_wait_for() -> None:
     p.finish("a-s0", 2, 0.4)  # complete already
     assert p.eta(5.0) == 0.0
     assert p.line(5.0) == "sweep 0m05s: 1 done, 0 running, 0 left | ETA 0m00s"
+
+
+def test_a_restarted_sweep_starts_its_eta_from_the_stored_times() -> None:
+    # 2 runs of 10 generations, one stopped after generation 5; stored: 3 s a generation
+    p = SweepProgress.start([("a-s0", 10), ("a-s1", 10)], 0.0, seconds_per_generation=3.0, slots=2)
+    p.report("a-s0", 5, 0.2, first=6)  # nothing computed yet by this sweep
+    # left: 4 + 10 = 14 generations, 2 at a time, 3 s each -> 21 s, whatever the clock says
+    assert p.eta(100.0) == 14 * 3.0 / 2
+    # after WARMUP (5) generations per slot this sweep's own rate takes over
+    p.report("a-s0", 9, 0.3)  # gens 6-9: 4
+    p.report("a-s1", 5, 0.1, first=0)  # gens 0-5: 6 -> 10 computed in 50 s, 4 left
+    assert p.eta(50.0) == 4 * 50.0 / 10
+
+
+def test_without_stored_times_the_eta_waits_for_a_generation() -> None:
+    p = SweepProgress.start([("a-s0", 10)], 0.0, slots=2)
+    assert p.eta(30.0) is None

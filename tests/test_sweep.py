@@ -6,8 +6,10 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -109,3 +111,49 @@ def test_sweep_with_a_bad_preset_fails_before_ray_starts(tmp_path: Path) -> None
     assert done.returncode == 2
     assert done.stderr.startswith("error: unknown preset 'nope'")
     assert not (tmp_path / "x").exists()
+
+
+def test_stopped_sweeps_say_what_they_kept_and_restarts_say_resuming(tmp_path: Path) -> None:
+    """Ctrl-C (SIGINT) and SIGTERM stop reproduce the same way: exit 128 + signal, one line
+    with the finished and stopped runs and the command that continues; the restart says
+    'resuming' and stops again on SIGTERM, with no crash report."""
+    out = tmp_path / "rq"
+    args = [sys.executable, "-m", "swarmtai.cli", "reproduce", "--study", "quick"]
+    args += ["--presets", "smoke-sharing", "--seeds", "2", "--out", str(out)]
+    checkpoints = [out / "runs" / f"smoke-sharing-s{s}" / "checkpoint.json" for s in (0, 1)]
+
+    def stored() -> list[int]:
+        return [json.loads(p.read_text())["generation"] if p.exists() else -1 for p in checkpoints]
+
+    def stop(signum: int, beyond: list[int]) -> tuple[int, str]:
+        """Start reproduce, wait until both runs have stored a generation past ``beyond``,
+        send ``signum``; the exit code and stderr."""
+        err_path = tmp_path / f"err-{signum}"
+        with err_path.open("w") as err:
+            process = subprocess.Popen(args, stderr=err, stdout=subprocess.DEVNULL)
+            deadline = time.monotonic() + 300
+            while time.monotonic() < deadline and not all(
+                g > b for g, b in zip(stored(), beyond, strict=True)
+            ):
+                time.sleep(0.2)
+            process.send_signal(signum)
+            process.wait(timeout=120)
+        return process.returncode, err_path.read_text()
+
+    code, err = stop(signal.SIGINT, [-1, -1])
+    assert code == 130, err
+    kept = stored()
+    assert max(kept) < 99, "the runs finished before they could be stopped"
+    line = next(x for x in err.splitlines() if x.startswith("stopped by Ctrl-C: "))
+    assert line == (
+        f"stopped by Ctrl-C: 0 runs finished, 2 stopped after generations {kept[0]} and "
+        f"{kept[1]} (kept), 0 not started; to continue, run the same command: swarmtai "
+        f"reproduce --study quick --presets smoke-sharing --seeds 2 --out {out}"
+    )
+    code, err = stop(signal.SIGTERM, kept)
+    assert code == 128 + signal.SIGTERM, err
+    assert f"resuming: 0 done, 2 partial (stopped after generations {kept[0]} and {kept[1]})" in err
+    assert "stopped by SIGTERM: 0 runs finished, 2 stopped after generations" in err
+    assert "*** SIGTERM received" not in err
+    assert "Traceback" not in err
+    assert not (out / "report").exists()  # nothing is reported from a stopped study
