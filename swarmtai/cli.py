@@ -16,6 +16,7 @@ import click
 import numpy as np
 
 from swarmtai.errors import StoppedError, SwarmtaiError
+from swarmtai.text import plural
 
 ARCH = click.option(
     "--arch",
@@ -136,7 +137,7 @@ def evaluate(
         except ValueError:
             raise SwarmtaiError("the evaluation produced a non-finite number") from None
         return
-    click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {trials} trials")
+    click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {plural(trials, 'trial')}")
     click.echo("trial fitness: " + " ".join(f"{f:.4f}" for f in report["trial_fitness"]))
     if task.sharing:
         click.echo("survivors: " + " ".join(str(s) for s in report["survivors"]))
@@ -244,7 +245,9 @@ def evolve(
         with RunLock(run_dir):
             config, checkpoint = validate_resume(run_dir)
             if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
-                click.echo(f"{run_dir} is complete ({config.run.generations} generations)")
+                click.echo(
+                    f"{run_dir} is complete ({plural(config.run.generations, 'generation')})"
+                )
                 return
             _run_evolution(config, run_dir, arch=arch, resume=True, quiet=quiet)
     else:
@@ -292,14 +295,16 @@ def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet
             click.echo("\ninterrupted before the first generation finished", err=True)
         else:
             click.echo(
-                f"\ninterrupted: {run_dir} holds {stopped['generation'] + 1} finished "
-                f"generations; continue with: swarmtai evolve --resume {run_dir}",
+                f"\ninterrupted: {run_dir} holds "
+                f"{plural(stopped['generation'] + 1, 'finished generation')}; continue with: "
+                f"swarmtai evolve --resume {run_dir}",
                 err=True,
             )
         sys.exit(130)
     best = summary.best_so_far
     click.echo(
-        f"run written to {run_dir}: {summary.generations} generations, best post-evaluated "
+        f"run written to {run_dir}: {plural(summary.generations, 'generation')}, best "
+        "post-evaluated "
         f"fitness {best:.4f}"
         if best is not None
         else f"run written to {run_dir}"
@@ -380,7 +385,7 @@ def replay(
     )
     summary = run_replay(genome, task, params, poses, rrd_path, arch=arch, title=title)
     click.echo(
-        f"replayed {title}: {summary.trials} trials x {summary.steps} steps, fitness "
+        f"replayed {title}: {plural(summary.trials, 'trial')} x {summary.steps} steps, fitness "
         f"{summary.fitness:.4f}; open with: rerun {rrd_path}"
     )
 
@@ -519,7 +524,7 @@ def reproduce(
         return
     counts = result["all"]
     click.echo(
-        f"{len(result['rows'])} runs in {out / 'runs'}; the paper beside ours: "
+        f"{plural(len(result['rows']), 'run')} in {out / 'runs'}; the paper beside ours: "
         f"{out / 'report' / 'paper-comparison.md'} ({counts['holds']} hold, "
         f"{counts['contradicted']} contradicted, {counts['inconclusive']} inconclusive, "
         f"{counts['not testable']} not testable)"

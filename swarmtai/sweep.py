@@ -21,6 +21,7 @@ from typing import Any, TextIO
 
 from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.progress import SweepProgress, duration
+from swarmtai.text import plural
 
 
 @dataclass(frozen=True)
@@ -317,10 +318,6 @@ def _counts(specs: Sequence[RunSpec], budgets: Sequence[int]) -> tuple[int, list
     return done, partial, sum(g == 0 for g in stored)
 
 
-def _phrase(count: int, word: str) -> str:
-    return f"{count} {word}" if count == 1 else f"{count} {word}s"
-
-
 def resuming_line(specs: Sequence[RunSpec], budgets: Sequence[int]) -> str:
     """``resuming: 2 done, 2 partial (stopped after generations 149 and 139), 36 not
     started``."""
@@ -334,7 +331,7 @@ def kept_summary(specs: Sequence[RunSpec], budgets: Sequence[int]) -> str:
     """What a stopped sweep kept: ``2 runs finished, 2 stopped after generations 149 and 139
     (kept), 36 not started``; every stored generation is kept and a restart continues it."""
     done, partial, new = _counts(specs, budgets)
-    parts = [f"{_phrase(done, 'run')} finished"]
+    parts = [f"{plural(done, 'run')} finished"]
     if partial:
         parts.append(
             f"{len(partial)} stopped after generation{'s' if len(partial) > 1 else ''} "
@@ -384,8 +381,9 @@ def _wait(
                 ended = True
                 best = row["best_so_far"]
                 stream.write(
-                    f"{row['status']} {Path(row['run_dir']).name}: {row['generations']} "
-                    f"generations, best so far {'-' if best is None else f'{best:.4f}'} "
+                    f"{row['status']} {Path(row['run_dir']).name}: "
+                    f"{plural(row['generations'], 'generation')}, best so far "
+                    f"{'-' if best is None else f'{best:.4f}'} "
                     f"({duration(row['seconds'])})\n"
                 )
         now = time.monotonic()

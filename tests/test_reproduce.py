@@ -20,7 +20,20 @@ def test_the_studies() -> None:
     assert paper.seeds == 30
     assert paper.overrides == ()  # the presets are the paper's sizes
     quick = STUDIES["quick"]
-    assert quick.presets == ("sharing-fit", "sharing-ns", "sharing-pmcns")
+    assert quick.presets == ("sharing-fit", "sharing-ns")  # the central contrast only
+    assert quick.seeds == 20  # 68 % power at p < 0.01 if the paper's effect is true
+    medium = STUDIES["medium"]
+    assert set(medium.presets) == {
+        "sharing-fit",
+        "sharing-pmcns",
+        "sharing-scalarization",
+        "aggregation-fit",
+        "aggregation-ns-cmcl",
+    }
+    assert medium.overrides[1:] == quick.overrides[1:]  # the quick size, longer runs
+    size = STUDIES["paper-size"]
+    assert size.presets == ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl")
+    assert (size.seeds, size.overrides) == (5, ())
     assert select("quick", seeds=2).seeds == 2
     assert select("quick", presets=["sharing-fit"]).presets == ("sharing-fit",)
     with pytest.raises(SwarmtaiError, match="unknown study"):

@@ -138,9 +138,11 @@ def _absent(method: str, task: str) -> str:
 # ---- numbers -------------------------------------------------------------------------------
 
 
-def measure(runs: Sequence[Run], name: str, level: float | None = None) -> tuple[float, str]:
-    """Our value of one of paper.MEASURES over ``runs``, and how it was obtained; NaN with a
-    reason when it cannot be measured."""
+def measure(
+    runs: Sequence[Run], name: str, level: float | None = None, who: str = ""
+) -> tuple[float, str]:
+    """Our value of one of paper.MEASURES over ``runs`` (the runs of method ``who``), and how it
+    was obtained; NaN with a reason when it cannot be measured."""
     if name == "initial_best_fitness":
         best = [float(r.population(0)["fitness"].max()) for r in runs]
         return float(np.mean(best)), f"mean over {len(runs)} runs of generation 0's best"
@@ -151,7 +153,9 @@ def measure(runs: Sequence[Run], name: str, level: float | None = None) -> tuple
     if name in ("least_complexity", "least_complexity_generation"):
         row = complexity_table(runs, [_given(level)])[0]
         if not row.runs_reaching:
-            return float("nan"), f"no run reached {level:g}"
+            return float(
+                "nan"
+            ), f"no {who + ' ' if who not in ('', 'any') else ''}run reached {level:g}"
         value = row.mean_complexity if name == "least_complexity" else row.mean_generation
         return value, f"{row.runs_reaching} of {len(runs)} runs reached {level:g}"
     return float("nan"), "our Kohonen map's regions are not the paper's"
@@ -167,7 +171,7 @@ def check_value(value: PaperValue, runs: RunSet | None, level: float | None = No
         return _untestable(value, paper, "shown as published")
     if not members:
         return _untestable(value, paper, _absent(value.method, value.task))
-    ours, how = measure(members, value.measure, level)
+    ours, how = measure(members, value.measure, level, value.method)
     if np.isnan(ours):
         return _untestable(value, paper, how)
     why = unmet_requirements(members, value.requires)

@@ -10,6 +10,7 @@ import numpy.typing as npt
 from swarmtai.analysis.fitness import best_so_far, highest_fitness
 from swarmtai.analysis.som import BehaviourMap
 from swarmtai.runs import Run
+from swarmtai.text import plural
 
 
 def _pyplot():
@@ -44,11 +45,6 @@ def method_colour(method: str, methods: Sequence[str]) -> str:
         return METHOD_COLOURS[method]
     unlisted = [m for m in methods if m not in METHOD_COLOURS]
     return _SPARE[unlisted.index(method) % len(_SPARE)] if method in unlisted else _SPARE[0]
-
-
-def plural(n: int, word: str) -> str:
-    """``1 run``, ``2 runs``."""
-    return f"{n} {word}" + ("" if n == 1 else "s")
 
 
 def fitness_trajectories(groups: Mapping[str, Sequence[Run]], title: str = ""):
@@ -104,11 +100,21 @@ def exploration_map(
     title: str = "",
     xlabel: str = "survivors / N",
     ylabel: str = "mean energy / Emax",
+    peak: float | None = None,
 ):
-    """A 2-D histogram of the explored behaviour space, log-scaled counts (paper Fig. 8)."""
+    """A 2-D histogram of the explored behaviour space, log-scaled counts (paper Fig. 8). Maps
+    drawn with one ``peak`` (the largest count over all of them) share one colour scale."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4.8, 4.0))
-    image = ax.pcolormesh(x_edges, y_edges, np.log10(1.0 + counts.T), cmap="Greys")
+    top = float(counts.max()) if peak is None else float(peak)
+    image = ax.pcolormesh(
+        x_edges,
+        y_edges,
+        np.log10(1.0 + counts.T),
+        cmap="Greys",
+        vmin=0.0,
+        vmax=max(np.log10(1.0 + top), 1e-9),
+    )
     fig.colorbar(image, ax=ax, label="log10(1 + individuals)")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -204,9 +210,18 @@ def pvalue_curves(
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for label, p_values in curves.items():
         ax.plot(np.arange(len(p_values)), np.maximum(p_values, 1e-12), label=label)
-    for alpha in alphas:
+    for alpha in alphas:  # labelled at the right end, clear of the legend at the lower left
         ax.axhline(alpha, color="grey", linestyle="--", linewidth=0.8)
-        ax.text(0, alpha, f" p = {alpha:g}", va="bottom", fontsize=7, color="grey")
+        ax.text(
+            1.0,
+            alpha,
+            f"p = {alpha:g} ",
+            va="bottom",
+            ha="right",
+            fontsize=7,
+            color="grey",
+            transform=ax.get_yaxis_transform(),
+        )
     ax.set_yscale("log")
     ax.set_xlabel("generation")
     ax.set_ylabel("Mann-Whitney p (best so far, post-evaluated)")

@@ -34,6 +34,7 @@ import numpy.typing as npt
 
 from swarmtai.analysis.collection import NoFinishedRunsError, RunSet, load_tasks
 from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
+from swarmtai.analysis.evidence import smallest_p
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
     compare_methods,
@@ -46,6 +47,7 @@ from swarmtai.analysis.paper import paper_levels
 from swarmtai.analysis.som import pooled_behaviours, train_map
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
+from swarmtai.text import plural
 
 SOM_BEHAVIOURS = {"aggregation": ("cm",), "sharing": ("extra", "simple")}
 """The behaviours each task's Kohonen maps are trained on: b_cm (Fig. 3), b_extra (Fig. 9, 12),
@@ -80,6 +82,25 @@ def _save(fig: Any, path: Path) -> None:
     write_atomic(path, lambda fh: fh.write(buffer.getvalue()))
 
 
+TEST_FLOOR = 0.05
+"""A pair of methods is tested only when its run counts can reach p < TEST_FLOOR at all (the
+smallest two-sided Mann-Whitney p of n1 runs against n2 is 2 / C(n1 + n2, n1)): at least 4
+against 4, or 3 against 5 or more. Below that a p-value can only look like 'no difference'."""
+
+
+def testable(n1: int, n2: int) -> bool:
+    """Whether n1 runs against n2 can reach p < TEST_FLOOR (see TEST_FLOOR)."""
+    return n1 > 0 and n2 > 0 and smallest_p(n1, n2) < TEST_FLOOR
+
+
+def _too_few(n1: int, n2: int) -> str:
+    return (
+        f"too few runs for a test ({n1} against {n2}: the smallest reachable p is "
+        f"{smallest_p(n1, n2):.2g}; a test needs one below {TEST_FLOOR:g}, e.g. 4 runs "
+        "against 4)"
+    )
+
+
 def _reference_pairs(methods: list[str]) -> list[tuple[str, str]]:
     """The pairs the paper tests: every method against Fit, or every pair without Fit."""
     if "Fit" in methods:
@@ -89,10 +110,12 @@ def _reference_pairs(methods: list[str]) -> list[tuple[str, str]]:
 
 def generation_tests(runs: RunSet) -> dict[str, npt.NDArray[np.float64]]:
     """``"A vs B"`` -> per-generation Mann-Whitney p-values of the best so far (see
-    :func:`_reference_pairs` for the pairs)."""
+    :func:`_reference_pairs` for the pairs; only the pairs that are :func:`testable`)."""
+    groups = runs.groups
     return {
-        f"{a} vs {b}": per_generation_tests(runs.groups[a], runs.groups[b])[0]
+        f"{a} vs {b}": per_generation_tests(groups[a], groups[b])[0]
         for a, b in _reference_pairs(runs.methods)
+        if testable(len(groups[a]), len(groups[b]))
     }
 
 
@@ -103,9 +126,15 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     for method, members in groups.items():
         h = highest_fitness(members)
         highest.append([method, len(members), float(np.median(h)), float(h.mean()), float(h.max())])
-    tests: list[list[Any]] = [["method A", "method B", "U", "p-value"]]
+    tests: list[list[Any]] = [
+        ["method A", "method B", "U of method A", "p-value", "smallest reachable p", "note"]
+    ]
     for a, b, result in compare_methods(groups):
-        tests.append([a, b, result.statistic, result.p_value])
+        n1, n2 = len(groups[a]), len(groups[b])
+        if testable(n1, n2):
+            tests.append([a, b, result.statistic, result.p_value, smallest_p(n1, n2), ""])
+        else:
+            tests.append([a, b, "", "", smallest_p(n1, n2), _too_few(n1, n2)])
     complexity = [["fitness level"]]
     for method in groups:
         complexity[0] += [f"{method} runs", f"{method} generation", f"{method} complexity"]
@@ -118,16 +147,21 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
             r = rows[method][i]
             row += [r.runs_reaching, r.mean_generation, r.mean_complexity]
         complexity.append(row)
-    complexity_tests: list[list[Any]] = [["fitness level", "method A", "method B", "U", "p-value"]]
+    complexity_tests: list[list[Any]] = [
+        ["fitness level", "method A", "method B", "U of method A", "p-value", "note"]
+    ]
     for level in levels:
         for a, b in _reference_pairs(list(groups)):
             ca = [c for c, _ in per_run[a][float(level)]]
             cb = [c for c, _ in per_run[b][float(level)]]
-            if ca and cb:
+            if testable(len(ca), len(cb)):
                 result = mann_whitney(ca, cb)
-                complexity_tests.append([level, a, b, result.statistic, result.p_value])
+                complexity_tests.append([level, a, b, result.statistic, result.p_value, ""])
+            elif not ca or not cb:
+                whose = a if not ca else b
+                complexity_tests.append([level, a, b, "", "", f"no {whose} run reached it"])
             else:
-                complexity_tests.append([level, a, b, float("nan"), float("nan")])
+                complexity_tests.append([level, a, b, "", "", _too_few(len(ca), len(cb))])
     curves = generation_tests(runs)
     generations: list[list[Any]] = [["generation", *curves]]
     length = max((len(v) for v in curves.values()), default=0)
@@ -261,7 +295,7 @@ def write_report(
         groups = runs.groups
         markdown += [f"## {task}", ""]
         markdown += [
-            ", ".join(f"{m}: {plots.plural(len(rs), 'run')}" for m, rs in groups.items()),
+            ", ".join(f"{m}: {plural(len(rs), 'run')}" for m, rs in groups.items()),
             "",
         ]
         if runs.left_out:
@@ -272,18 +306,40 @@ def write_report(
             markdown += [f"Unfinished runs, left out: {names}.", ""]
         tables = task_tables(runs, task)
         titles = dict(TITLES)
-        figures = {
-            f"{task}-fitness.png": plots.fitness_trajectories(
-                groups, f"{task}: best so far, post-evaluated (runs; mean ± s.e.)"
+        n_runs = ", ".join(f"{m} {len(rs)}" for m, rs in groups.items())
+        figures: dict[str, tuple[Any, str]] = {
+            f"{task}-fitness.png": (
+                plots.fitness_trajectories(
+                    groups, f"{task}: best so far, post-evaluated (runs; mean ± s.e.)"
+                ),
+                "Best fitness so far per generation, post-evaluated: one thin line per run, "
+                f"the method's mean ± standard error as the band ({n_runs} runs). Higher is "
+                "better; a band rising earlier found good controllers sooner.",
             ),
-            f"{task}-boxplot.png": plots.highest_fitness_boxplot(
-                groups, f"{task}: highest post-evaluated fitness per run"
-            ),
-            f"{task}-mann-whitney-generations.png": plots.pvalue_curves(
-                generation_tests(runs),
-                f"{task}: per-generation Mann-Whitney tests of the best so far",
+            f"{task}-boxplot.png": (
+                plots.highest_fitness_boxplot(
+                    groups, f"{task}: highest post-evaluated fitness per run"
+                ),
+                "Each run's highest post-evaluated fitness (one point per run) with the "
+                "method's median and quartiles: the spread shows how often a method succeeds.",
             ),
         }
+        curves = generation_tests(runs)
+        if curves:
+            figures[f"{task}-mann-whitney-generations.png"] = (
+                plots.pvalue_curves(
+                    curves, f"{task}: per-generation Mann-Whitney tests of the best so far"
+                ),
+                "Two-sided Mann-Whitney p-value of the best fitness so far, per generation, for "
+                "each pair of methods (log scale): below the dashed p = 0.05 and 0.01 lines the "
+                "methods differ at that generation.",
+            )
+        else:
+            markdown += [
+                "No per-generation tests: no pair of methods has runs enough to reach "
+                f"p < {TEST_FLOOR:g} ({n_runs} runs).",
+                "",
+            ]
         for name in SOM_BEHAVIOURS[task]:
             samples = {m: pooled_behaviours(rs, name) for m, rs in groups.items()}
             som = train_map(samples, som_shape)
@@ -297,19 +353,31 @@ def write_report(
                 f"Share of individuals per Kohonen-map region, b_{name} (%, as Table 1)"
             )
             for method in groups:
-                figures[f"{task}-som-{name}-{method}.png"] = plots.som_map(
-                    som, shares[method], f"{task}, b_{name}: {method}", behaviour=name, vmax=top
+                figures[f"{task}-som-{name}-{method}.png"] = (
+                    plots.som_map(
+                        som, shares[method], f"{task}, b_{name}: {method}", behaviour=name, vmax=top
+                    ),
+                    f"{method}'s share of all individuals it evaluated in each region of one "
+                    f"Kohonen map of b_{name}, trained on every method's behaviours (as the "
+                    "paper's Fig. 3, 9 and 12): the darker a cell, the more of the method's "
+                    "search went there; every method's map shares one scale.",
                 )
         if task == "sharing":
-            for method, members in groups.items():
-                counts, xe, ye = exploration_histogram(members, "simple")
-                figures[f"sharing-exploration-{method}.png"] = plots.exploration_map(
-                    counts, xe, ye, f"Explored b_simple: {method}"
+            histograms = {m: exploration_histogram(rs, "simple") for m, rs in groups.items()}
+            peak = max(float(h[0].max()) for h in histograms.values())
+            for method, (counts, xe, ye) in histograms.items():
+                figures[f"sharing-exploration-{method}.png"] = (
+                    plots.exploration_map(
+                        counts, xe, ye, f"Explored b_simple: {method}", peak=peak
+                    ),
+                    f"Where {method}'s evaluated individuals fall in b_simple (survivors / N "
+                    "across, mean energy / Emax up; paper Fig. 8 and 10), log-scaled counts "
+                    "on one scale for every method: a wider grey area is a wider exploration.",
                 )
-        for filename, fig in figures.items():
+        for filename, (fig, caption) in figures.items():
             _save(fig, out / filename)
             written.append(out / filename)
-            markdown += [f"![{filename}]({filename})", ""]
+            markdown += [f"![{filename}]({filename})", "", f"*{caption}*", ""]
         for key, rows in tables.items():
             path = out / f"{task}-{key}.csv"
             write_text_atomic(path, _csv(rows))

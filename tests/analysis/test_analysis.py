@@ -208,10 +208,99 @@ def test_the_per_run_table_by_hand(runs_dir) -> None:
 
 
 def test_every_method_keeps_its_colour() -> None:
-    from swarmtai.analysis.plots import method_colour, plural
+    from swarmtai.analysis.plots import method_colour
+    from swarmtai.text import plural
 
     assert method_colour("Fit", ["Fit", "NS-simple"]) == method_colour("Fit", ["Fit"])
     spare = [method_colour(m, ["Fit", "A", "B"]) for m in ("A", "B")]
     assert len(set(spare)) == 2
     assert method_colour("Fit", ["Fit"]) not in spare
     assert (plural(1, "run"), plural(2, "run")) == ("1 run", "2 runs")
+
+
+def test_too_few_runs_get_no_test_and_the_report_says_so(runs_dir, tmp_path) -> None:
+    """2 Fit runs against 1 NS-simple run: the smallest reachable p is 2 / C(3, 1) = 2/3, so no
+    U or p is printed; the per-generation figure is left out with a line saying why; every
+    figure has a caption."""
+    from swarmtai.analysis.report import task_tables, testable, write_report
+
+    assert not testable(2, 1)
+    assert not testable(3, 4)  # 2 / C(7, 3) = 0.057
+    assert testable(3, 5)  # 2 / C(8, 3) = 0.036
+    assert testable(4, 4)  # 2 / 70 = 0.029
+    tests = task_tables(load_runs(runs_dir, task="sharing"), "sharing")["mann-whitney"]
+    assert tests[0] == [
+        "method A",
+        "method B",
+        "U of method A",
+        "p-value",
+        "smallest reachable p",
+        "note",
+    ]
+    assert tests[1][:5] == ["Fit", "NS-simple", "", "", pytest.approx(2 / 3)]
+    assert tests[1][5].startswith("too few runs for a test (2 against 1: the smallest reachable")
+    out = tmp_path / "rep"
+    written = write_report(runs_dir, out)
+    assert not (out / "sharing-mann-whitney-generations.png").exists()
+    md = (out / "report.md").read_text().splitlines()
+    assert "No per-generation tests: no pair of methods has runs enough to reach p < 0.05" in (
+        "\n".join(md)
+    )
+    figures = [i for i, line in enumerate(md) if line.startswith("![")]
+    assert len(figures) == sum(p.suffix == ".png" for p in written) > 0
+    for i in figures:  # the caption follows its figure, after one blank line
+        assert md[i + 1] == ""
+        assert md[i + 2].startswith("*")
+        assert md[i + 2].endswith("*")
+        assert len(md[i + 2]) > 40
+
+
+def test_tests_with_runs_enough_name_whose_u_they_report(tmp_path) -> None:
+    """4 Fit runs (highest 0.1-0.4) against 4 NS-simple runs (0.5-0.8): U of Fit is 0 and the
+    exact two-sided p is 2/70; the other way round U would be 16."""
+    from swarmtai.analysis.report import task_tables
+
+    for i in range(4):
+        make_run(
+            tmp_path / f"fit-{i}",
+            best_so_far=[0.1 * (i + 1)],
+            fitness=[[0.1, 0.2]],
+            complexity=[[70, 71]],
+        )
+        make_run(
+            tmp_path / f"ns-{i}",
+            preset="sharing-ns",
+            best_so_far=[0.5 + 0.1 * i],
+            fitness=[[0.1, 0.2]],
+            complexity=[[70, 71]],
+        )
+    tables = task_tables(load_runs(tmp_path, task="sharing"), "sharing")
+    row = tables["mann-whitney"][1]
+    assert row[:3] == ["Fit", "NS-simple", 0.0]
+    assert row[3] == pytest.approx(2 / 70)
+    assert row[4] == pytest.approx(2 / 70)  # the design's best: this is it
+    assert row[5] == ""
+
+
+def test_exploration_maps_share_one_colour_scale() -> None:
+    from swarmtai.analysis.plots import exploration_map
+
+    edges = np.linspace(0.0, 1.0, 3)
+    small, large = np.array([[1.0, 0.0], [0.0, 0.0]]), np.array([[99.0, 0.0], [0.0, 0.0]])
+    scales = [
+        exploration_map(c, edges, edges, peak=99.0).axes[0].collections[0].norm.vmax
+        for c in (small, large)
+    ]
+    assert scales == [pytest.approx(2.0)] * 2  # log10(1 + 99), whatever each map's own peak
+    alone = exploration_map(small, edges, edges).axes[0].collections[0].norm.vmax
+    assert alone == pytest.approx(np.log10(2.0))
+
+
+def test_the_significance_labels_stand_clear_of_the_legend() -> None:
+    from swarmtai.analysis.plots import pvalue_curves
+
+    fig = pvalue_curves({"A vs B": np.array([0.5, 0.001])})
+    labels = [t for t in fig.axes[0].texts if t.get_text().startswith("p = ")]
+    assert [t.get_text().strip() for t in labels] == ["p = 0.05", "p = 0.01"]
+    assert all(t.get_position()[0] == 1.0 and t.get_ha() == "right" for t in labels)
+    assert fig.axes[0].get_legend()._loc == 3  # lower left, the labels at the right end

@@ -165,7 +165,7 @@ def test_numbers_and_table_cells(study) -> None:
     assert cells[("0.2", "complexity NS-simple")].ours.startswith("120 ")
     assert cells[("0.2", "complexity NS-simple")].verdict == CONTRADICTED  # |120 - 110.5| > 6
     assert cells[("0.4", "complexity Fit")].verdict == UNTESTABLE  # no run reached 0.4
-    assert cells[("0.4", "complexity Fit")].ours == "no run reached 0.4"
+    assert cells[("0.4", "complexity Fit")].ours == "no Fit run reached 0.4"  # whose runs
 
 
 def test_the_comparison_says_what_holds(study) -> None:
