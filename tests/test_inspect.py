@@ -146,12 +146,14 @@ def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Pat
             for t in (
                 "highest",
                 "mann-whitney",
-                "mann-whitney-generations",
                 "complexity",
                 "complexity-tests",
             )
         } <= names
-        assert f"{task}-mann-whitney-generations.png" in names
+        # 2 runs against 2 can never reach p < 0.05 (2 / C(4, 2) = 0.33): no per-generation
+        # tests, and the report says why instead of drawing an empty figure
+        assert f"{task}-mann-whitney-generations.png" not in names
+        assert f"{task}-mann-whitney-generations.csv" not in names
     for task, behaviours, methods in (
         ("aggregation", ["cm"], ["Fit", "NS-cmcl"]),
         ("sharing", ["extra", "simple"], ["Fit", "PMCNS-simple"]),  # b_extra as in Fig. 9, 12
@@ -165,12 +167,11 @@ def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Pat
     levels = (out / "sharing-complexity.csv").read_text().splitlines()
     assert [row.split(",")[0] for row in levels[1:]] == ["0.2", "0.4", "0.6", "0.8", "0.9"]
     tests = (out / "sharing-complexity-tests.csv").read_text().splitlines()
-    assert tests[0] == "fitness level,method A,method B,U,p-value"
+    assert tests[0] == "fitness level,method A,method B,U of method A,p-value,note"
     assert [row.split(",")[1:3] for row in tests[1:]] == [["PMCNS-simple", "Fit"]] * 5
-    generations = (out / "aggregation-mann-whitney-generations.csv").read_text().splitlines()
-    assert generations[0] == "generation,NS-cmcl vs Fit"
-    assert len(generations) == 1 + 3
+    assert all(row.split(",")[3:5] == ["", ""] for row in tests[1:])  # never a test on 2 vs 2
     report = (out / "report.md").read_text()
+    assert "No per-generation tests: no pair of methods has runs enough" in report
     assert "fitness in evolution (the harmonic mean of the run's trials)" in report
     assert "Highest post-evaluated fitness per run" in report
     som = np.loadtxt(out / "aggregation-som-cm.csv", delimiter=",", skiprows=1)
@@ -208,3 +209,4 @@ def test_notebooks_execute(runs_root: Path, name: str, monkeypatch) -> None:
     text = json.dumps([o.get("data", {}) for o in outputs])
     if name != "archive":
         assert "p-value" in text  # the Mann-Whitney table was printed
+        assert "| method | run | seed | generations |" in text  # every run listed, none dropped

@@ -52,6 +52,24 @@ class RunSet:
     def items(self) -> Iterator[tuple[str, list[Run]]]:
         return iter(self.groups.items())
 
+    def listing(self) -> str:
+        """Every run as a Markdown table: method, folder, seed and generations, the unfinished
+        runs (left out of the figures and tests) marked as such, last."""
+        rows = ["| method | run | seed | generations | |", "|---|---|---|---|---|"]
+        for method, members in self.groups.items():
+            for run in members:
+                rows.append(
+                    f"| {method} | {run.path.name} | {run.config['run']['seed']} | "
+                    f"{run.generations} | |"
+                )
+        for run in self.left_out:
+            rows.append(
+                f"| {method_label(run.config)} | {run.path.name} | {run.config['run']['seed']} | "
+                f"{run.generations} of {run.config['run']['generations']} | **unfinished: left "
+                "out** |"
+            )
+        return "\n".join(rows)
+
     @property
     def task(self) -> str:
         tasks = {r.config["run"]["task"] for runs in self.groups.values() for r in runs}

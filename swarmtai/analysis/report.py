@@ -169,7 +169,7 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
         generations.append(
             [g, *(float(v[g]) if g < len(v) else float("nan") for v in curves.values())]
         )
-    return {
+    tables = {
         "highest": highest,
         "runs": run_rows(runs, task),
         "mann-whitney": tests,
@@ -177,6 +177,9 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
         "complexity": complexity,
         "complexity-tests": complexity_tests,
     }
+    if not curves:  # no pair with runs enough: no per-generation table (the report says why)
+        del tables["mann-whitney-generations"]
+    return tables
 
 
 RUN_LEVELS = {"sharing": (0.2, 0.4, 0.6, 0.8), "aggregation": (0.6, 0.7, 0.8, 0.85)}

@@ -84,6 +84,11 @@ def test_unfinished_runs_are_left_out_unless_asked_for(runs_dir) -> None:
     runs = load_runs(runs_dir, task="sharing")
     assert [r.path.name for r in runs["Fit"]] == ["fit-0"]
     assert [r.path.name for r in runs.left_out] == ["fit-1"]
+    assert runs.listing().splitlines()[2:] == [  # the notebooks show it: nothing dropped silently
+        "| Fit | fit-0 | 0 | 3 | |",
+        "| NS-simple | ns-0 | 0 | 2 | |",
+        "| Fit | fit-1 | 0 | 2 of 5 | **unfinished: left out** |",
+    ]
     everything = load_runs(runs_dir, task="sharing", unfinished=True)
     assert [r.path.name for r in everything["Fit"]] == ["fit-0", "fit-1"]
     assert not everything["Fit"][1].finished
