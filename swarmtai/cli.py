@@ -346,7 +346,9 @@ def replay(
 
     from swarmtai.config import Config
     from swarmtai.neat.genome_json import load_genome
+    from swarmtai.replay import REPLAY_TRACE_COPIES
     from swarmtai.replay import replay as run_replay
+    from swarmtai.resources import check_batch
     from swarmtai.runs import load_run
     from swarmtai.sim.params import SimParams
     from swarmtai.tasks import check_genome, get_task
@@ -380,6 +382,15 @@ def replay(
     check_genome(task, genome, target)
     if steps is not None:
         params = dataclasses.replace(params, steps=steps)
+    check_batch(  # the trace, and the recording's columns built from it
+        trials,
+        task.n_robots,
+        params.steps,
+        nodes=len(genome.nodes),
+        inputs=task.n_inputs,
+        trace=True,
+        trace_copies=REPLAY_TRACE_COPIES,
+    )
     poses = random_poses(
         trials, task.n_robots, params, np.random.default_rng(seed), avoid_station=task.sharing
     )

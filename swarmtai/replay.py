@@ -41,6 +41,11 @@ class ReplaySummary:
     fitness: float
 
 
+REPLAY_TRACE_COPIES = 3
+"""What a replay holds per traced value, in units of the trace: the float32 trace itself and
+the float64 columns logged to the recording from it."""
+
+
 def _trails(pose: npt.NDArray[np.float32], t: int) -> list[npt.NDArray[np.float32]]:
     """The fading trail segments of every robot at step ``t`` (robot-major, window-minor)."""
     out = []

@@ -38,14 +38,23 @@ def available_memory() -> int:
 
 
 def batch_bytes(
-    worlds: int, robots: int, steps: int, *, nodes: int, inputs: int, trace: bool = False
+    worlds: int,
+    robots: int,
+    steps: int,
+    *,
+    nodes: int,
+    inputs: int,
+    trace: bool = False,
+    trace_copies: int = 1,
 ) -> int:
-    """Estimated bytes of simulating ``worlds`` worlds of ``robots`` robots for ``steps``."""
+    """Estimated bytes of simulating ``worlds`` worlds of ``robots`` robots for ``steps``;
+    with ``trace``, the trace held ``trace_copies`` times (a replay also builds the
+    recording's columns from it)."""
     per_robot = STATE_BYTES_PER_ROBOT + NODE_BYTES * nodes + PLACEMENT_BYTES_PER_ROBOT
     total = worlds * robots * per_robot
     if trace:
         per_step = 3 * 4 + 8 + 1 + TRACE_BYTES_PER_INPUT * (inputs + 3)
-        total += worlds * robots * (steps + 1) * per_step
+        total += worlds * robots * (steps + 1) * per_step * trace_copies
     return total
 
 
@@ -54,10 +63,19 @@ def _gib(n: float) -> str:
 
 
 def check_batch(
-    worlds: int, robots: int, steps: int, *, nodes: int, inputs: int, trace: bool = False
+    worlds: int,
+    robots: int,
+    steps: int,
+    *,
+    nodes: int,
+    inputs: int,
+    trace: bool = False,
+    trace_copies: int = 1,
 ) -> None:
     """Raise a SwarmtaiError when the batch would need more memory than is available."""
-    need = batch_bytes(worlds, robots, steps, nodes=nodes, inputs=inputs, trace=trace)
+    need = batch_bytes(
+        worlds, robots, steps, nodes=nodes, inputs=inputs, trace=trace, trace_copies=trace_copies
+    )
     have = available_memory()
     if need > have:
         what = f"{worlds} worlds x {robots} robots" + (f" x {steps} traced steps" * trace)

@@ -42,6 +42,11 @@ class RunSpec:
     run_dir: Path
 
 
+MAX_SEEDS = 10_000
+"""The most seeds one sweep takes: every run is planned (its folder checked) before Ray
+starts, so a range of billions would fill the memory before the first run."""
+
+
 def parse_seeds(text: str) -> list[int]:
     """``0-29``, ``3``, ``0,2,5-7`` -> sorted unique seeds."""
     seeds: set[int] = set()
@@ -52,6 +57,11 @@ def parse_seeds(text: str) -> list[int]:
                 lo, hi = (int(x) for x in part.split("-", 1))
                 if lo > hi or lo < 0:
                     raise ValueError
+                if hi - lo + 1 + len(seeds) > MAX_SEEDS:
+                    raise SwarmtaiError(
+                        f"--seeds {text} asks for {hi - lo + 1 + len(seeds)} seeds; a sweep "
+                        f"takes at most {MAX_SEEDS} (the paper ran 30 per configuration)"
+                    )
                 seeds.update(range(lo, hi + 1))
             else:
                 value = int(part)

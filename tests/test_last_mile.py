@@ -174,3 +174,30 @@ def test_reproduce_refuses_a_folder_of_the_users(capsys, tmp_path) -> None:
     )  # fmt: skip
     assert tree(mine) == before
     assert sorted(p.name for p in mine.iterdir()) == ["notes.txt"]
+
+
+def test_a_sweep_of_billions_of_seeds_is_refused_before_anything(capsys, tmp_path) -> None:
+    out = tmp_path / "sweep"
+    refused(
+        capsys,
+        "sweep",
+        "--preset",
+        "smoke-sharing",
+        "--seeds",
+        "0-99999999999",
+        "--out",
+        str(out),
+        needle="asks for 100000000000 seeds; a sweep takes at most 10000",
+    )
+    assert not out.exists()
+
+
+def test_a_replay_too_large_for_the_memory_is_refused(capsys, finished_run, tmp_path) -> None:
+    """20 trials x 5 robots x 1,000,001 traced steps: a trace of about 25 GB held three times,
+    more than any machine this runs on has free; refused before a file is made."""
+    before = tree(finished_run)
+    rrd = tmp_path / "big.rrd"
+    args = ["replay", str(finished_run), "--trials", "20", "--steps", "1000000", "--rrd", str(rrd)]
+    refused(capsys, *args, needle="20 worlds x 5 robots x 1000000 traced steps needs about")
+    assert tree(finished_run) == before
+    assert not rrd.exists()
