@@ -545,13 +545,21 @@ def reproduce(
 @cli.command()
 def presets() -> None:
     """List the presets of experiments.toml with a one-line description."""
-    from swarmtai.config import experiments_path, preset_summaries
+    from swarmtai.config import experiments_path, preset_size, preset_summaries
+    from swarmtai.progress import duration
 
     rows = preset_summaries()
+    sizes = {name: preset_size(name) for name, _ in rows}
     width = max(len(name) for name, _ in rows)
+    size_width = max(len(size) for size, _ in sizes.values())
+    click.echo(f"{'preset':<{width}}  {'size':<{size_width}}  {'~time':>7}  description")
     for name, description in rows:
-        click.echo(f"{name:<{width}}  {description}")
-    click.echo(f"({experiments_path()})")
+        size, seconds = sizes[name]
+        click.echo(f"{name:<{width}}  {size:<{size_width}}  {duration(seconds):>7}  {description}")
+    click.echo(
+        f"({experiments_path()}; ~time: a rough estimate for one run on one CPU core, from "
+        "robot-steps measured on evolved populations)"
+    )
 
 
 @cli.group()

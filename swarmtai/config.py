@@ -330,3 +330,16 @@ def preset_summaries(presets_file: Path | None = None) -> list[tuple[str, str]]:
         for name, table in presets.items()
         if not table.get("abstract")
     ]
+
+
+def preset_size(name: str) -> tuple[str, float]:
+    """``400 gen x 200 genomes x 10 trials x 2500 steps`` and the run's estimated seconds on
+    one core (:func:`swarmtai.resources.estimate_seconds`)."""
+    from swarmtai.resources import estimate_seconds
+
+    config = build_config(name)
+    size = (
+        f"{config.run.generations} gen x {config.neat.population} genomes x "
+        f"{config.run.trials} trials x {config.sim.steps} steps"
+    )
+    return size, estimate_seconds(config)

@@ -53,9 +53,9 @@ def contents(run_dir: Path, *, skip_recording: bool = True) -> dict[str, bytes]:
 
 @pytest.fixture(scope="module")
 def reference_run(tmp_path_factory) -> Path:
-    """An uninterrupted 4-generation smoke-sharing run (PMCNS on b_simple)."""
+    """An uninterrupted 4-generation tiny-sharing run (PMCNS on b_simple)."""
     out = tmp_path_factory.mktemp("ref") / "run"
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(out), *SMOKE)
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE)
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith(f"run written to {out}: 4 generations")
     return out
@@ -72,7 +72,7 @@ def test_run_directory_is_complete(reference_run: Path) -> None:
 
 def test_load_run_reads_it_back(reference_run: Path) -> None:
     run = load_run(reference_run)
-    assert run.config["preset"] == "smoke-sharing"
+    assert run.config["preset"] == "tiny-sharing"
     assert run.config["search"]["mode"] == "pmcns"
     assert run.generations == 4
     table = run.table()
@@ -141,11 +141,11 @@ def test_aggregation_novelty_run_through_the_cli(tmp_path: Path) -> None:
 
 def test_same_seed_same_run(reference_run: Path, tmp_path: Path) -> None:
     again = tmp_path / "again"
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(again), *SMOKE)
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(again), *SMOKE)
     assert done.returncode == 0, done.stderr
     assert contents(again) == contents(reference_run)
     other = tmp_path / "other"
-    swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(other), "--seed", "1", *SMOKE)
+    swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(other), "--seed", "1", *SMOKE)
     assert (
         contents(other)["population/gen-0003.npz"]
         != contents(reference_run)["population/gen-0003.npz"]
@@ -161,7 +161,7 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(
 ) -> None:
     out = tmp_path / "killed"
     died = swarmtai(
-        "evolve", "--preset", "smoke-sharing", "--out", str(out), *SMOKE, env={FAULT_ENV: fault}
+        "evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE, env={FAULT_ENV: fault}
     )
     assert died.returncode == -signal.SIGKILL
     resumed = swarmtai("evolve", "--resume", str(out), "--quiet")
@@ -179,7 +179,7 @@ def test_ctrl_c_stops_cleanly_and_resumes(tmp_path: Path) -> None:
         "swarmtai.cli",
         "evolve",
         "--preset",
-        "smoke-sharing",
+        "tiny-sharing",
         "--out",
         str(out),
     ]
@@ -211,12 +211,12 @@ def _digest(folder: Path) -> dict[str, str]:
     [
         (["--preset", "nope"], "unknown preset 'nope'"),
         (
-            ["--preset", "smoke-sharing", "--set", "neat.add_nod_rate=1"],
+            ["--preset", "tiny-sharing", "--set", "neat.add_nod_rate=1"],
             "unknown key neat.add_nod_rate",
         ),
-        (["--preset", "smoke-sharing", "--set", "rho=1"], "section.key=value"),
-        (["--preset", "smoke-sharing", "--set", "search.rho=7"], "search.rho must lie in"),
-        (["--preset", "smoke-sharing", "--generations", "0"], "--generations"),
+        (["--preset", "tiny-sharing", "--set", "rho=1"], "section.key=value"),
+        (["--preset", "tiny-sharing", "--set", "search.rho=7"], "search.rho must lie in"),
+        (["--preset", "tiny-sharing", "--generations", "0"], "--generations"),
         ([], "give either --preset NAME or --resume RUN_DIR"),
     ],
 )
@@ -233,7 +233,7 @@ def test_bad_input_writes_nothing(tmp_path: Path, args: list[str], message: str)
 
 def test_existing_run_is_never_overwritten(reference_run: Path) -> None:
     before = _digest(reference_run)
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(reference_run), *SMOKE)
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(reference_run), *SMOKE)
     assert done.returncode == 2
     assert "--resume" in done.stderr
     assert _digest(reference_run) == before

@@ -70,18 +70,18 @@ def test_report_leaves_unfinished_runs_out_unless_asked(capsys, tmp_path: Path) 
     root = tmp_path / "runs"
     for seed in (0, 1):
         config = build_config(
-            "smoke-sharing", ["run.generations=2", "log.rerun=false"], {"run.seed": seed}
+            "tiny-sharing", ["run.generations=2", "log.rerun=false"], {"run.seed": seed}
         )
-        evolve(config, root / f"smoke-sharing-s{seed}")
-    text = (root / "smoke-sharing-s1" / "config.toml").read_text()
-    (root / "smoke-sharing-s1" / "config.toml").write_text(
+        evolve(config, root / f"tiny-sharing-s{seed}")
+    text = (root / "tiny-sharing-s1" / "config.toml").read_text()
+    (root / "tiny-sharing-s1" / "config.toml").write_text(
         text.replace("generations = 2", "generations = 5")
     )  # as if the run had been stopped after 2 of 5 generations
     code, _, err = run_cli(capsys, "report", str(root), "--out", str(tmp_path / "a"))
     assert code == 0, err
     report = (tmp_path / "a" / "report.md").read_text()
     assert "PMCNS-simple: 1 run" in report
-    assert "Unfinished runs, left out: smoke-sharing-s1 (2 of 5 generations)." in report
+    assert "Unfinished runs, left out: tiny-sharing-s1 (2 of 5 generations)." in report
     args = ("report", str(root), "--out", str(tmp_path / "b"), "--unfinished")
     code, _, err = run_cli(capsys, *args)
     assert code == 0, err

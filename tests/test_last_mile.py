@@ -27,13 +27,13 @@ def refused(capsys, *args: str, needle: str) -> None:
 
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory, taichi_cpu) -> Path:
-    """A 2-generation smoke-sharing run."""
+    """A 2-generation tiny-sharing run."""
     out = tmp_path_factory.mktemp("base") / "run"
     from swarmtai.cli import main
 
     code = 0
     try:
-        main(["evolve", "--preset", "smoke-sharing", "--out", str(out), *QUICK])
+        main(["evolve", "--preset", "tiny-sharing", "--out", str(out), *QUICK])
     except SystemExit as done:
         code = int(done.code or 0)
     assert code == 0
@@ -54,7 +54,7 @@ def test_a_preset_section_that_is_not_a_table(capsys, tmp_path, monkeypatch) -> 
 
 def test_two_values_for_one_key(capsys, tmp_path) -> None:
     out = tmp_path / "r"
-    args = ["evolve", "--preset", "smoke-sharing", "--out", str(out), "--quiet"]
+    args = ["evolve", "--preset", "tiny-sharing", "--out", str(out), "--quiet"]
     refused(capsys, *args, "--population", "10", "--set", "neat.population=12", needle="give one")
     refused(capsys, *args, "--set", "run.seed=1", "--set", "run.seed=2", needle="both set run.seed")
     assert not out.exists()
@@ -169,7 +169,7 @@ def test_reproduce_refuses_a_folder_of_the_users(capsys, tmp_path) -> None:
     (mine / "notes.txt").write_text("my notes")
     before = tree(mine)
     refused(
-        capsys, "reproduce", "--presets", "smoke-sharing", "--seeds", "1", "--out", str(mine),
+        capsys, "reproduce", "--presets", "tiny-sharing", "--seeds", "1", "--out", str(mine),
         needle="not a reproduction's (notes.txt)",
     )  # fmt: skip
     assert tree(mine) == before
@@ -182,7 +182,7 @@ def test_a_sweep_of_billions_of_seeds_is_refused_before_anything(capsys, tmp_pat
         capsys,
         "sweep",
         "--preset",
-        "smoke-sharing",
+        "tiny-sharing",
         "--seeds",
         "0-99999999999",
         "--out",
@@ -201,3 +201,18 @@ def test_a_replay_too_large_for_the_memory_is_refused(capsys, finished_run, tmp_
     refused(capsys, *args, needle="20 worlds x 5 robots x 1000000 traced steps needs about")
     assert tree(finished_run) == before
     assert not rrd.exists()
+
+
+def test_presets_show_their_size_and_time(capsys) -> None:
+    """sharing-fit: 400 x (200 x 10 + 100 post-evaluation) worlds x 2500 steps x 5 robots =
+    10.5e9 robot-steps x 3e-7 s = 3150 s; aggregation-fit: 250 x 2100 x 2500 x 7 x 2e-7 s =
+    1837.5 s."""
+    code, out, _ = run_cli(capsys, "presets")
+    assert code == 0
+    rows = {line.split()[0]: line for line in out.splitlines()}
+    assert (
+        "400 gen x 200 genomes x 10 trials x 2500 steps   52m30s  Sharing, fitness"
+        in (rows["sharing-fit"])
+    )
+    assert "250 gen x 200 genomes x 10 trials x 2500 steps   30m38s" in rows["aggregation-fit"]
+    assert "15 gen x 50 genomes x 2 trials x 2500 steps" in rows["smoke-sharing"]

@@ -147,7 +147,7 @@ def test_any_override(key: str, value: str) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out_dir = Path(tmp) / "run"
         code, out, err = run_cli(
-            ["evolve", "--preset", "smoke-sharing", "--set", f"{key}={value}", "--out",
+            ["evolve", "--preset", "tiny-sharing", "--set", f"{key}={value}", "--out",
              str(out_dir), "--generations", "1", "--population", "6", "--quiet",
              "--set", "sim.steps=20", "--set", "run.trials=1", "--set", "log.rerun=false"]
         )  # fmt: skip
@@ -162,7 +162,7 @@ def stopped_run(tmp_path_factory) -> Path:
     from tests.test_safety import SMOKE3
 
     out = tmp_path_factory.mktemp("stopped") / "run"
-    args = ["evolve", "--preset", "smoke-sharing", "--out", str(out), *SMOKE3]
+    args = ["evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE3]
     done = swarmtai(*args, "--set", "log.rerun=false", env={FAULT_ENV: "2:population"})
     assert done.returncode == -9
     return out
@@ -184,3 +184,124 @@ def test_any_checkpoint_mutation(
         code, out, err = run_cli(["evolve", "--resume", str(run), "--quiet"])
         check_outcome(code, out, err)
         assert {k: v for k, v in tree(root).items() if not k.startswith("run/")} == outside
+
+
+@pytest.fixture(scope="module")
+def finished_runs(tmp_path_factory) -> Path:
+    """A folder holding one finished 2-generation tiny-sharing run."""
+    root = tmp_path_factory.mktemp("finished") / "runs"
+    code, _, err = run_cli(
+        ["evolve", "--preset", "tiny-sharing", "--out", str(root / "run"), "--generations", "2",
+         "--quiet", "--set", "log.rerun=false"]
+    )  # fmt: skip
+    assert code == 0, err
+    return root
+
+
+def _place(root: Path, runs: Path, name: str) -> str:
+    """A path argument by kind: the runs folder, the run, a genome, a garbage file, a user's
+    folder, a missing path, an over-long name, or the empty string."""
+    if name == "runs":
+        return str(runs)
+    if name == "run":
+        return str(runs / "run")
+    if name == "genome":
+        return "examples/sharing-initial.json"
+    if name == "garbage":
+        (root / "garbage.json").write_text("{not json")
+        return str(root / "garbage.json")
+    if name == "users":
+        (root / "users").mkdir(exist_ok=True)
+        (root / "users" / "thesis.tex").write_text("mine")
+        return str(root / "users")
+    if name == "long":
+        return str(root / ("x" * 300))
+    if name == "empty":
+        return ""
+    return str(root / name)  # a new path
+
+
+PLACES = st.sampled_from(["runs", "run", "genome", "garbage", "users", "long", "empty", "new"])
+NUMBERS = st.sampled_from(["0", "1", "2", "-1", "99", "1e3", "x", "", "9" * 30, "1000000000"])
+
+
+def _check_untouched(root: Path, runs: Path, before: dict[str, str], argv: list[str]) -> None:
+    code, out, err = run_cli(argv)
+    check_outcome(code, out, err)
+    assert tree(runs) == before  # a run is never written by report, replay or reproduce
+    if code != 0:  # a refusal leaves nothing behind but what the test itself made
+        made = {"garbage.json", "users"}
+        assert {p.name for p in root.iterdir()} <= made, sorted(p.name for p in root.iterdir())
+
+
+@SETTINGS
+@given(target=PLACES, out=PLACES, unfinished=st.booleans())
+def test_any_report_arguments(finished_runs: Path, target: str, out: str, unfinished: bool) -> None:
+    before = tree(finished_runs)
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        argv = [
+            "report",
+            _place(root, finished_runs, target),
+            "--out",
+            _place(root, finished_runs, out),
+        ]
+        _check_untouched(root, finished_runs, before, argv + ["--unfinished"] * unfinished)
+
+
+@SETTINGS
+@given(
+    target=PLACES,
+    rrd=PLACES,
+    options=st.lists(
+        st.tuples(st.sampled_from(["--generation", "--trials", "--seed", "--steps", "--task"]),
+                  st.one_of(NUMBERS, st.sampled_from(["sharing", "aggregation", "nope"]))),
+        max_size=3,
+    ),
+    best=st.booleans(),
+)  # fmt: skip
+def test_any_replay_arguments(
+    finished_runs: Path, target: str, rrd: str, options: list[tuple[str, str]], best: bool
+) -> None:
+    before = tree(finished_runs)
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        argv = ["replay", _place(root, finished_runs, target), "--rrd"]
+        argv.append(_place(root, finished_runs, rrd).replace("new", "new.rrd"))
+        argv += [x for pair in options for x in pair] + ["--best"] * best
+        if not any(k == "--steps" for k, _ in options):
+            argv += ["--steps", "5"]  # a replay that is accepted stays short
+        _check_untouched(root, finished_runs, before, argv)
+
+
+@SETTINGS
+@given(
+    out=PLACES,
+    options=st.lists(
+        st.tuples(st.sampled_from(["--study", "--seeds", "--presets", "--cpus-per-run",
+                                   "--gpus-per-run", "--arch"]),
+                  st.one_of(NUMBERS, st.sampled_from(["quick", "paper", "medium", "huge",
+                                                      "tiny-sharing", "nope", "cuda", "0.5"]))),
+        max_size=3,
+    ),
+)  # fmt: skip
+def test_any_reproduce_arguments(
+    finished_runs: Path, out: str, options: list[tuple[str, str]]
+) -> None:
+    """Everything up to the sweep: the sweep itself (tested in test_sweep) is replaced by one
+    that records what it was asked and fails the way a failed run does."""
+    import swarmtai.sweep
+    from swarmtai.errors import SwarmtaiError
+
+    def no_sweep(*args: Any, **kwargs: Any) -> list[Any]:
+        raise SwarmtaiError("a run of the sweep failed: (not run in this test)")
+
+    before = tree(finished_runs)
+    with tempfile.TemporaryDirectory() as tmp, pytest.MonkeyPatch.context() as patch:
+        patch.setattr(swarmtai.sweep, "sweep", no_sweep)
+        root = Path(tmp)
+        argv = ["reproduce", "--quiet", "--out", _place(root, finished_runs, out)]
+        argv += [x for pair in options for x in pair]
+        code, stdout, err = run_cli(argv)
+        check_outcome(code, stdout, err)
+        assert tree(finished_runs) == before

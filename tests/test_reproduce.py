@@ -41,15 +41,15 @@ def test_the_studies() -> None:
 
 
 def test_reproduce_resumes_without_redoing_finished_runs(tmp_path: Path) -> None:
-    study = Study("tiny", "two smoke runs", ("smoke-sharing",), 2, ("run.generations=2",))
+    study = Study("tiny", "two smoke runs", ("tiny-sharing",), 2, ("run.generations=2",))
     out = tmp_path / "study"
     stream = io.StringIO()
     first = reproduce(study, out, command="test", progress_stream=stream, progress_every=1)
     assert [r["status"] for r in first["rows"]] == ["ran", "ran"]
-    assert "ran smoke-sharing-s1: 2 generations" in stream.getvalue()
+    assert "ran tiny-sharing-s1: 2 generations" in stream.getvalue()
     comparison = (out / "report" / "paper-comparison.md").read_text()
     assert "Command: `test`" in comparison
-    assert "| smoke-sharing | PMCNS-simple | 2 (2) | 0-1 | 2 | 12 | 2 | 3 | 150 |" in comparison
+    assert "| tiny-sharing | PMCNS-simple | 2 (2) | 0-1 | 2 | 12 | 2 | 3 | 150 |" in comparison
     assert "Every run finished." in comparison
     assert (out / "report" / "sharing-fitness.png").is_file()
     assert sum(first["all"].values()) > 20
@@ -68,7 +68,7 @@ def test_reproduce_and_report_leave_a_folder_of_the_users_alone(tmp_path: Path) 
     (out / "report").mkdir(parents=True)
     notes = out / "report" / "report.md"
     notes.write_text("my own notes")
-    study = Study("tiny", "one smoke run", ("smoke-sharing",), 1, ("run.generations=1",))
+    study = Study("tiny", "one smoke run", ("tiny-sharing",), 1, ("run.generations=1",))
     with pytest.raises(SwarmtaiError, match="holds files that no swarmtai report wrote"):
         reproduce(study, out, command="test")
     assert notes.read_text() == "my own notes"

@@ -44,10 +44,10 @@ def refused(done: subprocess.CompletedProcess, *needles: str) -> None:
 
 @pytest.fixture(scope="module")
 def interrupted_run(tmp_path_factory) -> Path:
-    """A 3-generation smoke-sharing run killed after generation 1's checkpoint."""
+    """A 3-generation tiny-sharing run killed after generation 1's checkpoint."""
     out = tmp_path_factory.mktemp("interrupted") / "run"
     done = swarmtai(
-        "evolve", "--preset", "smoke-sharing", "--out", str(out), *SMOKE3,
+        "evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE3,
         env={FAULT_ENV: "2:population"},
     )  # fmt: skip
     assert done.returncode == -9
@@ -65,12 +65,12 @@ def run_copy(interrupted_run: Path, tmp_path: Path) -> Path:
 
 
 def test_sweep_never_deletes_a_folder_that_is_not_a_run(tmp_path: Path) -> None:
-    mine = tmp_path / "out" / "smoke-sharing-s0"
+    mine = tmp_path / "out" / "tiny-sharing-s0"
     mine.mkdir(parents=True)
     (mine / "notes.txt").write_text("my notes")
     before = tree(tmp_path)
     done = swarmtai(
-        "sweep", "--preset", "smoke-sharing", "--seeds", "0", "--out", str(tmp_path / "out")
+        "sweep", "--preset", "tiny-sharing", "--seeds", "0", "--out", str(tmp_path / "out")
     )
     refused(done, "not a swarmtai run directory")
     assert tree(tmp_path) == before
@@ -85,16 +85,16 @@ def test_overwrite_never_deletes_what_swarmtai_did_not_make(tmp_path: Path, kind
     else:
         target.write_text("my notes")
     before = tree(tmp_path)
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(target), "--overwrite")
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(target), "--overwrite")
     refused(done, str(target))
     assert tree(tmp_path) == before
 
 
 def test_out_root_is_refused_without_suggesting_overwrite(tmp_path: Path) -> None:
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", "/", cwd=tmp_path)
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", "/", cwd=tmp_path)
     refused(done, "give a folder of its own")
     assert "--overwrite" not in done.stderr
-    home = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(Path.home()))
+    home = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(Path.home()))
     refused(home)
 
 
@@ -102,7 +102,7 @@ def test_overwrite_removes_only_the_runs_own_files(run_copy: Path) -> None:
     (run_copy / "my-analysis.csv").write_text("a,b\n1,2\n")
     (run_copy / "best" / "favourite.json").write_text("{}")
     done = swarmtai(
-        "evolve", "--preset", "smoke-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
+        "evolve", "--preset", "tiny-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
     )
     assert done.returncode == 0, done.stderr
     assert (run_copy / "my-analysis.csv").read_text() == "a,b\n1,2\n"
@@ -234,10 +234,10 @@ def test_fresh_run_that_fails_early_leaves_nothing(tmp_path: Path) -> None:
     """No GPU here: --arch cuda fails before anything is written, and the same command then
     works on the CPU (the folder is not left half-made)."""
     out = tmp_path / "run"
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(out), "--arch", "cuda")
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(out), "--arch", "cuda")
     refused(done, "cuda")
     assert not out.exists()
-    again = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(out), *SMOKE)
+    again = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE)
     assert again.returncode == 0, again.stderr
 
 
@@ -247,7 +247,7 @@ def test_resumed_recording_keeps_every_trajectory(run_copy: Path, tmp_path: Path
     done = swarmtai("evolve", "--resume", str(run_copy), "--quiet")
     assert done.returncode == 0, done.stderr
     full = tmp_path / "full"
-    ran = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(full), *SMOKE3)
+    ran = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(full), *SMOKE3)
     assert ran.returncode == 0, ran.stderr
     paths = "/trajectories/paths"
     assert logged_generations(run_copy / "run.rrd", paths) == [0, 1, 2]
@@ -345,7 +345,7 @@ def test_a_huge_heading_is_refused(tmp_path: Path) -> None:
     ],
 )
 def test_nonsense_values_are_refused(tmp_path: Path, override: str, needle: str) -> None:
-    done = swarmtai("evolve", "--preset", "smoke-sharing", "--set", override, cwd=tmp_path)
+    done = swarmtai("evolve", "--preset", "tiny-sharing", "--set", override, cwd=tmp_path)
     refused(done, needle)
     assert list(tmp_path.iterdir()) == []
 
@@ -363,12 +363,12 @@ def test_replay_and_report_paths(tmp_path: Path, interrupted_run: Path) -> None:
 
 def test_out_below_a_file_or_unwritable(tmp_path: Path) -> None:
     (tmp_path / "file").write_text("x")
-    refused(swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(tmp_path / "file" / "r")))
+    refused(swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(tmp_path / "file" / "r")))
     locked = tmp_path / "ro"
     locked.mkdir()
     locked.chmod(0o500)
     try:
-        done = swarmtai("evolve", "--preset", "smoke-sharing", "--out", str(locked / "r"))
+        done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", str(locked / "r"))
         if os.geteuid() != 0:  # root may write anywhere
             refused(done)
     finally:
@@ -378,7 +378,7 @@ def test_out_below_a_file_or_unwritable(tmp_path: Path) -> None:
 def test_files_keep_the_users_umask(tmp_path: Path) -> None:
     out = tmp_path / "run"
     done = subprocess.run(
-        ["sh", "-c", f"umask 022 && {sys.executable} -m swarmtai.cli evolve --preset smoke-sharing"
+        ["sh", "-c", f"umask 022 && {sys.executable} -m swarmtai.cli evolve --preset tiny-sharing"
          f" --out {out} --generations 1 --quiet"],
         capture_output=True, text=True,
     )  # fmt: skip
@@ -436,7 +436,7 @@ def test_overwrite_of_a_run_in_use_touches_nothing(run_copy: Path) -> None:
     with lock_holder(run_copy):
         before = tree(run_copy)
         done = swarmtai(
-            "evolve", "--preset", "smoke-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
+            "evolve", "--preset", "tiny-sharing", "--out", str(run_copy), "--overwrite", *SMOKE
         )
         refused(done, "is in use by process")
         assert tree(run_copy) == before

@@ -19,7 +19,7 @@ from swarmtai.sweep import parse_seeds
 
 
 def sweep(out: Path, *extra: str) -> subprocess.CompletedProcess:
-    args = [sys.executable, "-m", "swarmtai.cli", "sweep", "--preset", "smoke-sharing"]
+    args = [sys.executable, "-m", "swarmtai.cli", "sweep", "--preset", "tiny-sharing"]
     args += ["--preset", "smoke-aggregation", "--seeds", "0-1", "--out", str(out), "--json", *extra]
     return subprocess.run(args, capture_output=True, text=True, env={**os.environ}, timeout=600)
 
@@ -48,7 +48,7 @@ def test_sweep_restart_and_extension(tmp_path: Path) -> None:
     # live progress on stderr: a line as each run ends, the counts, generations from 0
     progress = [line for line in first.stderr.splitlines() if line.startswith(("sweep ", "ran "))]
     assert sum(line.startswith("ran ") for line in progress) == 4
-    assert "ran smoke-sharing-s1: 2 generations, best so far " in first.stderr
+    assert "ran tiny-sharing-s1: 2 generations, best so far " in first.stderr
     assert progress[-1].startswith("sweep ")
     assert ": 4 done, 0 running, 0 left | ETA 0m00s" in progress[-1]
     assert all(" gen 2/" not in line for line in progress)  # the last generation is 1/1
@@ -56,12 +56,12 @@ def test_sweep_restart_and_extension(tmp_path: Path) -> None:
     assert [(r["preset"], r["seed"], r["status"], r["generations"]) for r in rows] == [
         ("smoke-aggregation", 0, "ran", 2),
         ("smoke-aggregation", 1, "ran", 2),
-        ("smoke-sharing", 0, "ran", 2),
-        ("smoke-sharing", 1, "ran", 2),
+        ("tiny-sharing", 0, "ran", 2),
+        ("tiny-sharing", 1, "ran", 2),
     ]
     before = digests(out)
     assert {
-        "smoke-sharing-s1/checkpoint.json",
+        "tiny-sharing-s1/checkpoint.json",
         "smoke-aggregation-s0/population/gen-0001.npz",
     } <= set(before)
     again = sweep(out, "--generations", "2")
@@ -119,8 +119,8 @@ def test_stopped_sweeps_say_what_they_kept_and_restarts_say_resuming(tmp_path: P
     'resuming' and stops again on SIGTERM, with no crash report."""
     out = tmp_path / "rq"
     args = [sys.executable, "-m", "swarmtai.cli", "reproduce", "--study", "quick"]
-    args += ["--presets", "smoke-sharing", "--seeds", "2", "--out", str(out)]
-    checkpoints = [out / "runs" / f"smoke-sharing-s{s}" / "checkpoint.json" for s in (0, 1)]
+    args += ["--presets", "tiny-sharing", "--seeds", "2", "--out", str(out)]
+    checkpoints = [out / "runs" / f"tiny-sharing-s{s}" / "checkpoint.json" for s in (0, 1)]
 
     def stored() -> list[int]:
         return [json.loads(p.read_text())["generation"] if p.exists() else -1 for p in checkpoints]
@@ -148,7 +148,7 @@ def test_stopped_sweeps_say_what_they_kept_and_restarts_say_resuming(tmp_path: P
     assert line == (
         f"stopped by Ctrl-C: 0 runs finished, 2 stopped after generations {kept[0]} and "
         f"{kept[1]} (kept), 0 not started; to continue, run the same command: swarmtai "
-        f"reproduce --study quick --presets smoke-sharing --seeds 2 --out {out}"
+        f"reproduce --study quick --presets tiny-sharing --seeds 2 --out {out}"
     )
     code, err = stop(signal.SIGTERM, kept)
     assert code == 128 + signal.SIGTERM, err
