@@ -220,6 +220,11 @@ def _summary(method: str, values: np.ndarray) -> str:
     return f"{method} median {np.median(values):.3f} ({len(values)} runs)"
 
 
+MIN_RUNS = 3
+"""Runs per method a two-sample claim needs to be tested at all: below 3 a bootstrap interval
+of A12 is too coarse to say anything (2 runs against 1 reach p = 0.67 at best)."""
+
+
 def check_claim(
     claim: PaperClaim, runs: RunSet | None, rng: np.random.Generator | None = None
 ) -> Check:
@@ -231,7 +236,7 @@ def check_claim(
     missing = [m for m, g in zip(claim.methods, groups, strict=True) if not g]
     if missing:
         return _untestable(claim, paper, f"no {', '.join(missing)} runs of {claim.task}")
-    needed = 1 if claim.kind in ("below", "share_of_runs") else 2
+    needed = 1 if claim.kind in ("below", "share_of_runs") else MIN_RUNS
     few = [m for m, g in zip(claim.methods, groups, strict=True) if len(g) < needed]
     if few:
         return _untestable(claim, paper, f"fewer than {needed} runs of {', '.join(few)}")
@@ -307,7 +312,9 @@ def _two_sample(
     p, effect, interval = ev["p_value"], ev["a12"], ev["interval"]
     if p < alpha and effect > 0.5:
         verdict, why = HOLDS, ""
-    elif (p < alpha and effect < 0.5) or interval[1] < 0.5:
+    elif (p < alpha and effect < 0.5) or (interval[1] < 0.5 and ev["smallest_p"] < alpha):
+        # an interval wholly below 0.5 contradicts only where the design could have shown
+        # the paper's effect at its level; from fewer runs it is inconclusive
         verdict, why = CONTRADICTED, "the effect goes the other way"
     else:
         verdict = INCONCLUSIVE

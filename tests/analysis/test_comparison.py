@@ -235,7 +235,7 @@ def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
         _aggregation_runs(
             short,
             preset,
-            2,
+            3,
             best_so_far=[0.5] * 21,
             fitness=[[0.5]] * 21,
             complexity=[[71]] * 21,
@@ -243,3 +243,12 @@ def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
     untested = check_claim(_claim("aggregation-ns-cl-early"), load_runs(short, task="aggregation"))
     assert untested.verdict == UNTESTABLE
     assert untested.ours == "runs end at generation 20"
+    # 2 runs against 2 are not tested at all (MIN_RUNS): no p to misread
+    tiny = tmp_path / "tiny"
+    for preset in ("aggregation-fit", "aggregation-ns-cl"):
+        _aggregation_runs(
+            tiny, preset, 2, best_so_far=[0.5] * 41, fitness=[[0.5]] * 41, complexity=[[71]] * 41
+        )
+    few = check_claim(_claim("aggregation-ns-cl-early"), load_runs(tiny, task="aggregation"))
+    assert few.verdict == UNTESTABLE
+    assert few.ours == "fewer than 3 runs of NS-cl, Fit"
