@@ -82,7 +82,7 @@ STUDIES = {
         "the paper's other contrasts at the quick study's size per run: PMCNS and linear "
         "scalarization against Fit on sharing, and novelty search (NS-cmcl) against Fit on "
         "aggregation; 10 seeds each, 200 generations, population 100, 5 trials, 50 "
-        "post-evaluation trials (about 2 hours on a 2-core CPU)",
+        "post-evaluation trials (about 3 hours on a 2-core CPU)",
         (
             "sharing-fit",
             "sharing-pmcns",
@@ -97,7 +97,8 @@ STUDIES = {
         "paper-size",
         "the central contrasts at the paper's full size (population 200, 10 trials, 100 "
         "post-evaluation trials): Fit against NS-simple on sharing (400 generations) and Fit "
-        "against NS-cmcl on aggregation (250 generations), 5 seeds each",
+        "against NS-cmcl on aggregation (250 generations), 5 seeds each (about 6 hours on a "
+        "2-core CPU)",
         ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"),
         5,
     ),
