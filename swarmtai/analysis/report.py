@@ -37,7 +37,6 @@ from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
 from swarmtai.analysis.evidence import smallest_p
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
-    compare_methods,
     first_reaching,
     highest_fitness,
     mann_whitney,
@@ -101,6 +100,14 @@ def _too_few(n1: int, n2: int) -> str:
     )
 
 
+def _all_pairs(methods: list[str]) -> list[tuple[str, str]]:
+    """Every pair of methods, Fit always as method B, as the paper states its claims
+    ("NS-simple reaches higher fitness than Fit") and paper-comparison.md tests them, so that
+    the U both files print is the same sample's."""
+    pairs = [(a, b) for i, a in enumerate(methods) for b in methods[i + 1 :]]
+    return [(b, a) if a == "Fit" else (a, b) for a, b in pairs]
+
+
 def _reference_pairs(methods: list[str]) -> list[tuple[str, str]]:
     """The pairs the paper tests: every method against Fit, or every pair without Fit."""
     if "Fit" in methods:
@@ -129,7 +136,8 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     tests: list[list[Any]] = [
         ["method A", "method B", "U of method A", "p-value", "smallest reachable p", "note"]
     ]
-    for a, b, result in compare_methods(groups):
+    for a, b in _all_pairs(list(groups)):
+        result = mann_whitney(highest_fitness(groups[a]), highest_fitness(groups[b]))
         n1, n2 = len(groups[a]), len(groups[b])
         if testable(n1, n2):
             tests.append([a, b, result.statistic, result.p_value, smallest_p(n1, n2), ""])

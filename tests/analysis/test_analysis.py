@@ -224,7 +224,7 @@ def test_every_method_keeps_its_colour() -> None:
 
 
 def test_too_few_runs_get_no_test_and_the_report_says_so(runs_dir, tmp_path) -> None:
-    """2 Fit runs against 1 NS-simple run: the smallest reachable p is 2 / C(3, 1) = 2/3, so no
+    """1 NS-simple run against 2 Fit runs: the smallest reachable p is 2 / C(3, 1) = 2/3, so no
     U or p is printed; the per-generation figure is left out with a line saying why; every
     figure has a caption."""
     from swarmtai.analysis.report import task_tables, testable, write_report
@@ -242,8 +242,8 @@ def test_too_few_runs_get_no_test_and_the_report_says_so(runs_dir, tmp_path) -> 
         "smallest reachable p",
         "note",
     ]
-    assert tests[1][:5] == ["Fit", "NS-simple", "", "", pytest.approx(2 / 3)]
-    assert tests[1][5].startswith("too few runs for a test (2 against 1: the smallest reachable")
+    assert tests[1][:5] == ["NS-simple", "Fit", "", "", pytest.approx(2 / 3)]  # Fit as B
+    assert tests[1][5].startswith("too few runs for a test (1 against 2: the smallest reachable")
     out = tmp_path / "rep"
     written = write_report(runs_dir, out)
     assert not (out / "sharing-mann-whitney-generations.png").exists()
@@ -261,8 +261,9 @@ def test_too_few_runs_get_no_test_and_the_report_says_so(runs_dir, tmp_path) -> 
 
 
 def test_tests_with_runs_enough_name_whose_u_they_report(tmp_path) -> None:
-    """4 Fit runs (highest 0.1-0.4) against 4 NS-simple runs (0.5-0.8): U of Fit is 0 and the
-    exact two-sided p is 2/70; the other way round U would be 16."""
+    """4 NS-simple runs (highest 0.5-0.8) against 4 Fit runs (0.1-0.4): Fit is method B, as in
+    the paper's claim and paper-comparison.md, so the U is NS-simple's, 16 (Fit's would be 0);
+    the exact two-sided p is 2/70."""
     from swarmtai.analysis.report import task_tables
 
     for i in range(4):
@@ -281,7 +282,7 @@ def test_tests_with_runs_enough_name_whose_u_they_report(tmp_path) -> None:
         )
     tables = task_tables(load_runs(tmp_path, task="sharing"), "sharing")
     row = tables["mann-whitney"][1]
-    assert row[:3] == ["Fit", "NS-simple", 0.0]
+    assert row[:3] == ["NS-simple", "Fit", 16.0]
     assert row[3] == pytest.approx(2 / 70)
     assert row[4] == pytest.approx(2 / 70)  # the design's best: this is it
     assert row[5] == ""
