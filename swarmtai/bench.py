@@ -8,12 +8,18 @@ of that slice. Two populations are measured, because dead and stopped robots are
 - ``random``: random initial genomes, the normal energy model (the figure the targets quote);
 - ``moving``: the same genomes with the stop output disabled (o2 bias -10) and no energy drain,
   so every robot stays alive and drives for the whole trial.
+
+With ``--population FILE`` (a population file, e.g. ``benchmarks/sharing-evolved.json.gz``, or a
+run directory, whose checkpoint holds its latest population) a third, ``evolved``, is measured:
+those genomes, on their task, beside random genomes of the same number in the same process,
+which is where real runs spend their time (recurrent, grown networks whose robots live).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,7 +28,7 @@ from swarmtai.neat.genome import Genome, fully_connected
 from swarmtai.neat.phenotype import compile_genome, flatten
 from swarmtai.sim import reference
 from swarmtai.sim.params import SimParams
-from swarmtai.tasks import get_task
+from swarmtai.tasks import TASKS, get_task
 from swarmtai.tasks.placement import random_poses
 
 
@@ -51,16 +57,22 @@ def bench_sim(
     reference_worlds: int = 2,
     reference_steps: int = 200,
     seed: int = 0,
-    tasks: tuple[str, ...] = ("aggregation", "sharing"),
+    tasks: tuple[str, ...] = tuple(TASKS),
     repeats: int = 3,
+    evolved: list[Genome] | None = None,
 ) -> dict[str, Any]:
     """Measure robot-steps per second of both simulators on both tasks (see module docstring).
     The Taichi batch runs ``repeats`` times and its rate is that of the median run (a shared
-    machine's slow moments skew a single run); every run's seconds are kept."""
+    machine's slow moments skew a single run); every run's seconds are kept. ``evolved``
+    (genomes of one task) adds the ``evolved`` case on that task only, with as many random
+    genomes beside it."""
     if repeats < 1:
         raise ValueError(f"repeats must be at least 1, not {repeats}")
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
+    if evolved is not None:
+        tasks = (task_of(evolved[0]),)
+        genomes = len(evolved)
     out: dict[str, Any] = {
         "arch": arch,
         "genomes": genomes,
@@ -79,7 +91,10 @@ def bench_sim(
         ]
         poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
         row: dict[str, Any] = {"robots": task.n_robots}
-        for case, (members, case_params) in cases(population, params).items():
+        measured = cases(population, params)
+        if evolved is not None:
+            measured["evolved"] = (evolved, params)
+        for case, (members, case_params) in measured.items():
             phenotypes = [compile_genome(g) for g in members]
             batch = flatten(phenotypes)
             sim = TaichiSimulator(task, case_params, arch=arch)
@@ -99,14 +114,46 @@ def bench_sim(
             )
             ref_seconds = time.perf_counter() - start
             ref_rate = n_ref_genomes * ref_trials * task.n_robots * reference_steps / ref_seconds
-            prefix = "" if case == "random" else "moving_"
+            prefix = "" if case == "random" else f"{case}_"
             row[f"{prefix}taichi_robot_steps_per_s"] = rate
             row[f"{prefix}reference_robot_steps_per_s"] = ref_rate
             row[f"{prefix}ratio"] = rate / ref_rate
             row[f"{prefix}taichi_seconds"] = seconds
             row[f"{prefix}taichi_seconds_runs"] = runs
+        if evolved is not None:
+            row["evolved_vs_random"] = (
+                row["evolved_taichi_robot_steps_per_s"] / row["taichi_robot_steps_per_s"]
+            )
         out[name] = row
     return out
+
+
+def task_of(genome: Genome) -> str:
+    """The registered task whose sensors and actuators match the genome's inputs and outputs."""
+    from swarmtai.errors import SwarmtaiError
+
+    for name in TASKS:
+        task = get_task(name)
+        if (task.n_inputs, task.n_outputs) == (genome.n_inputs, genome.n_outputs):
+            return name
+    raise SwarmtaiError(
+        f"no task has {genome.n_inputs} inputs and {genome.n_outputs} outputs, as these genomes"
+    )
+
+
+def load_evolved(path: Path) -> list[Genome]:
+    """The genomes of a population file, or a run directory's latest population (from its
+    checkpoint)."""
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.neat.genome_json import genome_from_dict, load_population
+    from swarmtai.runs import is_run_dir, read_checkpoint
+
+    if path.is_dir():
+        checkpoint = read_checkpoint(path) if is_run_dir(path) else None
+        if checkpoint is None:
+            raise SwarmtaiError(f"{path} is not a run directory with a finished generation")
+        return [genome_from_dict(g) for g in checkpoint["population"]["genomes"]]
+    return load_population(path)
 
 
 def format_sim(result: dict[str, Any]) -> str:
@@ -121,12 +168,16 @@ def format_sim(result: dict[str, Any]) -> str:
         if name not in result:
             continue
         row = result[name]
-        for case, prefix in (("random", ""), ("moving", "moving_")):
+        for case, prefix in (("random", ""), ("moving", "moving_"), ("evolved", "evolved_")):
+            if prefix + "ratio" not in row:
+                continue
             lines.append(
                 f"{name:<12}{case:<8}{row[prefix + 'taichi_robot_steps_per_s'] / 1e6:>12.2f}"
                 f"{row[prefix + 'reference_robot_steps_per_s'] / 1e3:>15.2f}"
                 f"{row[prefix + 'ratio']:>9.0f}{row[prefix + 'taichi_seconds']:>9.2f}"
             )
+        if "evolved_vs_random" in row:
+            lines.append(f"{name:<12}evolved / random: {row['evolved_vs_random']:.2f}")
     return "\n".join(lines)
 
 

@@ -587,6 +587,14 @@ def bench() -> None:
     type=click.Choice(["aggregation", "sharing"]),
     help="Only these tasks (default both).",
 )
+@click.option(
+    "--population",
+    "population_path",
+    type=click.Path(path_type=Path),
+    help="Also measure these genomes (a population file such as "
+    "benchmarks/sharing-evolved.json.gz, or a run directory's latest population), beside as "
+    "many random ones; --genomes is then their number.",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
 def bench_sim_command(
@@ -597,11 +605,16 @@ def bench_sim_command(
     reference_steps: int,
     repeats: int,
     tasks: tuple[str, ...],
+    population_path: Path | None,
     as_json: bool,
     arch: str,
 ) -> None:
     """Robot-steps per second of the Taichi step and of the NumPy reference, both tasks."""
-    from swarmtai.bench import bench_sim, format_sim
+    from swarmtai.bench import bench_sim, format_sim, load_evolved, task_of
+
+    evolved = None if population_path is None else load_evolved(population_path)
+    if evolved is not None and tasks and task_of(evolved[0]) not in tasks:
+        raise SwarmtaiError(f"{population_path} holds {task_of(evolved[0])} genomes")
 
     result = bench_sim(
         arch=arch,
@@ -612,6 +625,7 @@ def bench_sim_command(
         reference_steps=reference_steps,
         tasks=tasks or ("aggregation", "sharing"),
         repeats=repeats,
+        evolved=evolved,
     )
     click.echo(json.dumps(result) if as_json else format_sim(result))
 

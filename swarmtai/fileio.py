@@ -24,9 +24,9 @@ def _umask() -> int:
     return current
 
 
-def read_input_text(path: Path, what: str, error: type[SwarmtaiError] = SwarmtaiError) -> str:
-    """The UTF-8 text of a user's input file; anything else (missing, a folder, a pipe or
-    device, too large, undecodable) is ``error`` with one line naming the file."""
+def read_input_bytes(path: Path, what: str, error: type[SwarmtaiError] = SwarmtaiError) -> bytes:
+    """The bytes of a user's input file; anything else (missing, a folder, a pipe or device,
+    too large) is ``error`` with one line naming the file."""
     try:
         info = path.stat()
     except OSError as exc:
@@ -36,9 +36,16 @@ def read_input_text(path: Path, what: str, error: type[SwarmtaiError] = Swarmtai
     if info.st_size > MAX_INPUT_BYTES:
         raise error(f"{what} {path} is larger than {MAX_INPUT_BYTES // 2**20} MiB")
     try:
-        return path.read_text(encoding="utf-8")
+        return path.read_bytes()
     except OSError as exc:
         raise error(f"cannot read {what} {path}: {exc.strerror}") from exc
+
+
+def read_input_text(path: Path, what: str, error: type[SwarmtaiError] = SwarmtaiError) -> str:
+    """The UTF-8 text of a user's input file; anything else (missing, a folder, a pipe or
+    device, too large, undecodable) is ``error`` with one line naming the file."""
+    try:
+        return read_input_bytes(path, what, error).decode("utf-8")
     except UnicodeDecodeError:
         raise error(f"{what} {path} is not UTF-8 text") from None
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from swarmtai.errors import GenomeError
-from swarmtai.fileio import read_input_text, write_text_atomic
+from swarmtai.fileio import read_input_bytes, read_input_text, write_atomic, write_text_atomic
 from swarmtai.neat.genome import ConnectionGene, Genome, NodeGene, make_genome
 
 FORMAT = "swarmtai-genome/2"
@@ -168,3 +168,70 @@ def _reject_constant(name: str) -> float:
 def save_genome(path: str | os.PathLike[str], genome: Genome) -> None:
     """Write a genome file atomically (a temporary file renamed over the target)."""
     write_text_atomic(Path(path), json.dumps(genome_to_dict(genome), indent=1) + "\n")
+
+
+POPULATION_FORMAT = "swarmtai-population/1"
+"""A list of genomes in one file: ``{"format", "source", "genomes": [genome, ...]}``, plain or
+gzip-compressed JSON (a name ending in ``.gz``); the benchmarks' evolved populations."""
+
+
+def population_to_dict(genomes: list[Genome], source: str) -> dict[str, Any]:
+    """A population file's content; ``source`` says where the genomes come from."""
+    return {
+        "format": POPULATION_FORMAT,
+        "source": source,
+        "genomes": [genome_to_dict(g) for g in genomes],
+    }
+
+
+def save_population(path: str | os.PathLike[str], genomes: list[Genome], source: str) -> None:
+    """Write a population file atomically, gzip-compressed when the name ends in ``.gz``."""
+    import gzip
+
+    path = Path(path)
+    text = json.dumps(population_to_dict(genomes, source), separators=(",", ":")) + "\n"
+    data = text.encode("utf-8")
+    if path.suffix == ".gz":
+        data = gzip.compress(data, mtime=0)  # the same bytes for the same genomes
+    write_atomic(path, lambda fh: fh.write(data))
+
+
+def load_population(path: str | os.PathLike[str]) -> list[Genome]:
+    """Read a population file (see POPULATION_FORMAT); any problem is a GenomeError."""
+    import zlib
+
+    from swarmtai.fileio import MAX_INPUT_BYTES
+
+    path = Path(path)
+    if path.suffix == ".gz":
+        raw = read_input_bytes(path, "population file", GenomeError)
+        unpack = zlib.decompressobj(wbits=31)  # gzip; at most MAX_INPUT_BYTES unpacked
+        try:
+            data = unpack.decompress(raw, MAX_INPUT_BYTES)
+            if unpack.unconsumed_tail:
+                raise GenomeError(f"{path}: unpacks to more than {MAX_INPUT_BYTES // 2**20} MiB")
+            text = data.decode("utf-8")
+        except (zlib.error, UnicodeDecodeError) as exc:
+            raise GenomeError(f"{path}: not a gzip-compressed UTF-8 file ({exc})") from None
+    else:
+        text = read_input_text(path, "population file", GenomeError)
+    try:
+        obj = json.loads(text, parse_constant=_reject_constant)
+    except (json.JSONDecodeError, ValueError) as exc:
+        raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
+    except RecursionError:
+        raise GenomeError(f"{path}: JSON nested too deeply") from None
+    if not isinstance(obj, dict) or obj.get("format") != POPULATION_FORMAT:
+        raise GenomeError(f"{path}: not a {POPULATION_FORMAT} file")
+    genomes = obj.get("genomes")
+    if not isinstance(genomes, list) or not genomes:
+        raise GenomeError(f"{path}: 'genomes' must be a non-empty list")
+    out = []
+    for i, g in enumerate(genomes):
+        try:
+            out.append(genome_from_dict(g))
+        except GenomeError as exc:
+            raise GenomeError(f"{path}: genome {i}: {exc}") from exc
+    if len({(g.n_inputs, g.n_outputs) for g in out}) != 1:
+        raise GenomeError(f"{path}: the genomes have different inputs or outputs")
+    return out
