@@ -28,7 +28,7 @@ TINY = [
 
 
 def test_the_papers_configurations_are_all_there() -> None:
-    assert [n for n in LISTED if not n.startswith("smoke-")] == PAPER
+    assert [n for n in LISTED if not n.startswith(("smoke-", "tiny-"))] == PAPER
     assert all(description for _, description in preset_summaries())
 
 
