@@ -30,6 +30,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from swarmtai.analysis.fitness import first_reaching
+from swarmtai.runs import run_dir_name
 
 LEVELS = (0.2, 0.4, 0.6, 0.8)
 PAPER = {"sharing-fit": (65, 150, 192, 213), "sharing-ns": (21, 69, 135, 192)}
@@ -59,7 +60,7 @@ def done(run_dir: Path, generations: int) -> bool:
 
 def run_one(job: tuple[str, str, int], args: argparse.Namespace) -> str:
     setting, preset, seed = job
-    run_dir = Path(args.out) / setting_name(setting) / f"{preset}-s{seed}"
+    run_dir = Path(args.out) / setting_name(setting) / run_dir_name(preset, seed)
     if done(run_dir, args.generations):
         return f"{run_dir}: done"
     env = {**os.environ, "TI_CPU_MAX_NUM_THREADS": "1", "ENABLE_TAICHI_HEADER_PRINT": "0"}
@@ -96,7 +97,7 @@ def table(args: argparse.Namespace) -> None:
     for setting in args.settings:
         for preset in args.presets:
             for seed in args.seeds:
-                rows = records(out / setting_name(setting) / f"{preset}-s{seed}")
+                rows = records(out / setting_name(setting) / run_dir_name(preset, seed))
                 if not rows:
                     continue
                 firsts = first_reaching([r["best_fitness"] for r in rows], LEVELS)

@@ -16,11 +16,12 @@ import click
 import numpy as np
 
 from swarmtai.errors import StoppedError, SwarmtaiError
+from swarmtai.sim.backend import ARCHS
 from swarmtai.text import plural
 
 ARCH = click.option(
     "--arch",
-    type=click.Choice(["cpu", "cuda", "vulkan"]),
+    type=click.Choice(ARCHS),
     default="cpu",
     show_default=True,
     help="Taichi backend.",
@@ -220,6 +221,7 @@ def evolve(
         abandon_new_run,
         check_out_path,
         prepare_new_run,
+        run_dir_name,
         validate_resume,
     )
 
@@ -259,7 +261,7 @@ def evolve(
             "run.trials": trials,
         }
         config = build_config(preset, overrides, shortcuts)
-        run_dir = out or Path("runs") / f"{preset}-s{config.run.seed}"
+        run_dir = out or Path("runs") / run_dir_name(preset, config.run.seed)
         check_out_path(run_dir)
         check_resources(config)
         from swarmtai.sim import backend

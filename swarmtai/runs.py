@@ -92,6 +92,11 @@ def read_npz(path: Path) -> dict[str, npt.NDArray[Any]]:
         raise SwarmtaiError(f"cannot read {path}: {exc.strerror or exc}") from exc
 
 
+def run_dir_name(preset: str, seed: int) -> str:
+    """A run's folder name in ``runs/`` (evolve's default) and in a sweep: ``PRESET-sSEED``."""
+    return f"{preset}-s{seed}"
+
+
 def population_path(run_dir: Path, generation: int) -> Path:
     return run_dir / "population" / f"gen-{generation:04d}.npz"
 

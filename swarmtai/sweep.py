@@ -212,7 +212,9 @@ def sweep(
     shortcuts = {k: v for k, v in (shortcuts or {}).items() if v is not None}
     # everything that can be wrong is found here, before Ray starts; seed-major order, so an
     # interrupted sweep has about as many runs of every preset
-    specs = [RunSpec(p, s, out / f"{p}-s{s}") for s in seeds for p in presets]
+    from swarmtai.runs import run_dir_name
+
+    specs = [RunSpec(p, s, out / run_dir_name(p, s)) for s in seeds for p in presets]
     configs = [build_config(x.preset, overrides, {**shortcuts, "run.seed": x.seed}) for x in specs]
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
     threads = max(1, int(resources.cpus_per_run))

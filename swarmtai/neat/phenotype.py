@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from swarmtai.neat.genome import ACTIVATIONS, Genome
 
-SIGMOID, TANH = ACTIVATIONS.index("sigmoid"), ACTIVATIONS.index("tanh")
+TANH = ACTIVATIONS.index("tanh")
 
 
 @dataclass(frozen=True)

@@ -181,11 +181,6 @@ class SimParams:
         """Half the arena diagonal, the normaliser of every distance (§3.2, Eq. 2)."""
         return math.hypot(self.arena_half, self.arena_half)
 
-    @property
-    def sectors(self) -> int:
-        """Every proximity sensor is a ring of 8 sectors of 45 degrees (docs/model.md)."""
-        return 8
-
 
 KERNEL_PARAMS = (
     "arena_half",
