@@ -13,8 +13,9 @@ ratios to the first. Run from the repository root:
 ``--recompute`` disables the feedforward shortcut (every network computed every step, as for
 the recurrent networks of later generations). Populations as in `swarmtai bench sim`: random
 initial genomes, and the same genomes never stopping with no energy drain ("moving");
-``--genomes-from RUN_DIR`` takes instead the evolved population of a run's checkpoint (its task
-only), as it is and moving. The
+``--genomes-from RUN_DIR`` (or a population file, e.g. benchmarks/sharing-evolved.json.gz)
+takes instead the evolved population of a run's checkpoint (its task only), as it is and
+moving. The
 checkouts must share this one's NEAT, tasks and parameters (only kernels/ and
 swarmtai/sim/taichi_sim.py are taken from each).
 """
@@ -86,7 +87,9 @@ def main() -> None:
     parser.add_argument("--tasks", default="sharing,aggregation")
     parser.add_argument("--recompute", action="store_true")
     parser.add_argument(
-        "--genomes-from", type=Path, help="a run directory: its checkpoint's genomes"
+        "--genomes-from",
+        type=Path,
+        help="a run directory (its checkpoint's genomes) or a population file",
     )
     args = parser.parse_args()
 
@@ -104,14 +107,10 @@ def main() -> None:
     print("build:", " | ".join(str(r) for r in args.roots))
     evolved = None
     if args.genomes_from is not None:
-        import json
+        from swarmtai.bench import load_evolved, task_of
 
-        from swarmtai.neat.genome_json import genome_from_dict
-        from swarmtai.runs import read_config_file
-
-        checkpoint = json.loads((args.genomes_from / "checkpoint.json").read_text())
-        evolved = [genome_from_dict(g) for g in checkpoint["population"]["genomes"]]
-        args.tasks = read_config_file(args.genomes_from)["run"]["task"]
+        evolved = load_evolved(args.genomes_from)
+        args.tasks = task_of(evolved[0])
         args.genomes = len(evolved)
     for task_name in args.tasks.split(","):
         task = get_task(task_name)
