@@ -17,6 +17,7 @@ import numpy as np
 
 from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.sim.backend import ARCHS
+from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.text import plural
 
 ARCH = click.option(
@@ -65,7 +66,7 @@ def cli() -> None:
 )
 @click.option(
     "--robots",
-    type=click.IntRange(min=2, max=1000),
+    type=click.IntRange(min=2, max=MAX_ROBOTS),
     help="Robots per arena (default: the paper's 7 / 5): how does the controller scale?",
 )
 @click.option(

@@ -28,6 +28,7 @@ from typing import Any
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.config import NeatConfig
 from swarmtai.search.scoring import MODES
+from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.sim.params import SimParams
 from swarmtai.tasks import TASKS
 from swarmtai.typed import section_from_dict, section_to_dict
@@ -76,8 +77,10 @@ class RunSection:
             )
         if self.seed < 0:
             raise SwarmtaiError(f"run.seed must be >= 0, got {self.seed}")
-        if self.robots != 0 and not 2 <= self.robots <= 1000:
-            raise SwarmtaiError(f"run.robots must be 0 (the paper's) or 2..1000, got {self.robots}")
+        if self.robots != 0 and not 2 <= self.robots <= MAX_ROBOTS:
+            raise SwarmtaiError(
+                f"run.robots must be 0 (the paper's) or 2..{MAX_ROBOTS}, got {self.robots}"
+            )
 
 
 @dataclass(frozen=True)

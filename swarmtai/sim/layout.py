@@ -14,6 +14,10 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+MAX_ROBOTS = 1000
+"""The most robots one arena holds: the neighbour grid and the per-world state are sized for
+it; every check of a swarm size (the CLI's --robots, run.robots, the tasks) reads this one."""
+
 SECTORS = 8
 SECTOR_WIDTH = 2.0 * math.pi / SECTORS
 

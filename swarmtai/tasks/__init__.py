@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.genome import Genome
+from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.tasks.aggregation import Aggregation
 from swarmtai.tasks.base import Task, harmonic_mean
 from swarmtai.tasks.sharing import Sharing
@@ -18,9 +19,6 @@ TASKS: dict[str, type[Aggregation] | type[Sharing]] = {
     "aggregation": Aggregation,
     "sharing": Sharing,
 }
-
-
-MAX_ROBOTS = 1000
 
 
 def get_task(name: str, robots: int | None = None) -> Task:
