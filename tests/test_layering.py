@@ -82,3 +82,33 @@ def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) ->
         "t1",
     )
     assert len(set(step.ARGUMENTS)) == len(step.ARGUMENTS)
+
+
+def test_the_notebooks_use_only_the_public_api() -> None:
+    """Every swarmtai import of the notebooks is from swarmtai.api, and each name they take is
+    in its __all__; importing it starts neither Taichi nor rerun (a fresh interpreter)."""
+    import json
+    import re
+    import subprocess
+    import sys
+
+    import swarmtai.api
+
+    for path in sorted(Path("notebooks").glob("*.ipynb")):
+        cells = json.loads(path.read_text())["cells"]
+        code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+        modules = re.findall(r"^\s*(?:from|import) (swarmtai[\w.]*)", code, re.M)
+        assert modules, path
+        assert set(modules) == {"swarmtai.api"}, (path, modules)
+        tree = ast.parse(code)
+        names = [
+            a.name
+            for n in ast.walk(tree)
+            if isinstance(n, ast.ImportFrom) and (n.module or "").startswith("swarmtai")
+            for a in n.names
+        ]
+        assert set(names) <= set(swarmtai.api.__all__), (path, names)
+    probe = "import sys, swarmtai.api; print('taichi' in sys.modules, 'rerun' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert done.stdout.split() == ["False", "False"], done.stderr
+    assert Path("swarmtai/py.typed").is_file()
