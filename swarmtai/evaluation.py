@@ -1,7 +1,9 @@
 """Evaluate genomes on a task: simulate a batch, then turn its records into scores.
 
-This is the one function the CLI (and later the evolution loop) calls to get fitness and
-behaviours of many genomes at once.
+:func:`evaluate` is where a task meets a simulator: the evolution loop (every generation and
+its post-evaluation), ``swarmtai evaluate``, ``replay`` and the calibration call it to get the
+fitness and behaviours of many genomes at once (paper §3.2, §4.2: the harmonic mean over
+trials).
 """
 
 from __future__ import annotations
