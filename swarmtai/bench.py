@@ -164,7 +164,7 @@ def format_sim(result: dict[str, Any]) -> str:
         f"{result['reference_worlds']} worlds x {result['reference_steps']} steps)",
         f"{'task':<12}{'case':<8}{'taichi M/s':>12}{'reference k/s':>15}{'ratio':>9}{'seconds':>9}",
     ]
-    for name in ("aggregation", "sharing"):
+    for name in TASKS:
         if name not in result:
             continue
         row = result[name]

@@ -18,6 +18,7 @@ import numpy as np
 from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.sim.backend import ARCHS
 from swarmtai.sim.layout import MAX_ROBOTS
+from swarmtai.tasks import TASKS
 from swarmtai.text import plural
 
 ARCH = click.option(
@@ -46,7 +47,7 @@ def cli() -> None:
 
 @cli.command()
 @click.argument("genome_path", metavar="GENOME.json", type=click.Path(path_type=Path))
-@click.option("--task", "task_name", required=True, help="aggregation or sharing.")
+@click.option("--task", "task_name", required=True, help=f"{' or '.join(TASKS)}.")
 @click.option("--trials", type=click.IntRange(min=1, max=100_000), default=10, show_default=True)
 @PLACEMENT_SEED
 @click.option(
@@ -325,7 +326,7 @@ def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet
     is_flag=True,
     help="Replay the genome with the highest post-evaluated fitness (default).",
 )
-@click.option("--task", "task_name", help="aggregation or sharing (for a genome file).")
+@click.option("--task", "task_name", help=f"{' or '.join(TASKS)} (for a genome file).")
 @click.option("--trials", type=click.IntRange(min=1, max=10_000), default=1, show_default=True)
 @PLACEMENT_SEED
 @click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default: the run's).")
@@ -378,7 +379,7 @@ def replay(
         if generation is not None or use_best:
             raise SwarmtaiError("--generation and --best need a run directory")
         if task_name is None:
-            raise SwarmtaiError("a genome file needs --task aggregation|sharing")
+            raise SwarmtaiError(f"a genome file needs --task {'|'.join(TASKS)}")
         task, params = get_task(task_name), SimParams()
         genome = load_genome(target)
         title = target.stem
@@ -587,7 +588,7 @@ def bench() -> None:
     "--task",
     "tasks",
     multiple=True,
-    type=click.Choice(["aggregation", "sharing"]),
+    type=click.Choice(list(TASKS)),
     help="Only these tasks (default both).",
 )
 @click.option(
@@ -626,7 +627,7 @@ def bench_sim_command(
         steps=steps,
         reference_worlds=reference_worlds,
         reference_steps=reference_steps,
-        tasks=tasks or ("aggregation", "sharing"),
+        tasks=tasks or tuple(TASKS),
         repeats=repeats,
         evolved=evolved,
     )
@@ -686,7 +687,7 @@ def bench_xor_command(
 @click.option(
     "--task",
     "tasks",
-    type=click.Choice(["aggregation", "sharing"]),
+    type=click.Choice(list(TASKS)),
     multiple=True,
     help="Task(s) to measure (default: both).",
 )
@@ -721,7 +722,7 @@ def bench_random_population_command(
     aggregation) and the share of genomes with a survivor (§4.2: about 1% in sharing)."""
     from swarmtai.calibration import format_random_population, random_population
 
-    for name in tasks or ("aggregation", "sharing"):
+    for name in tasks or tuple(TASKS):
         result = random_population(
             name, seeds=range(seeds), genomes=genomes, trials=trials, overrides=overrides, arch=arch
         )
