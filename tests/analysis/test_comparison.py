@@ -139,7 +139,14 @@ def test_claims_that_cannot_be_tested(study) -> None:
 def test_share_of_runs_is_a_binomial_test(study) -> None:
     from scipy.stats import binomtest
 
-    check = check_claim(_claim("sharing-fit-no-viable"), study)  # 5 of 5 Fit runs < 0.18
+    import dataclasses
+
+    claim = _claim("sharing-fit-no-viable")
+    short = check_claim(claim, study)  # a share at an absolute level needs the paper's size
+    assert short.verdict == UNTESTABLE
+    assert short.ours.startswith("run.generations = 2, the paper's is 400")
+    anywhere = dataclasses.replace(claim, requires={})
+    check = check_claim(anywhere, study)  # 5 of 5 Fit runs < 0.18
     assert check.ours == "5 of 5 runs (100%)"
     assert check.p_value == pytest.approx(binomtest(5, 5, 0.3333).pvalue)
     assert check.verdict == CONTRADICTED  # p = 0.0041 < 0.05: not the paper's 10 of 30
