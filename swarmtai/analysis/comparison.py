@@ -475,6 +475,7 @@ def _simpler(
     found_b = least_complex_per_run(rb, claim.levels)
     parts: list[str] = []
     outcomes: list[str | None] = []
+    above: list[str] = []  # levels where A's mean is not below B's
     worst = 0.0
     for level in claim.levels:
         ca = [c for c, _ in found_a[float(level)]]
@@ -484,6 +485,8 @@ def _simpler(
             outcomes.append(None)
             continue
         below = float(np.mean(ca)) < float(np.mean(cb))
+        if not below:
+            above.append(f"{level:g}")
         text = f"{level:g}: {np.mean(ca):.1f} vs {np.mean(cb):.1f}"
         outcome = HOLDS if below else CONTRADICTED
         if claim.alpha is not None:
@@ -501,7 +504,15 @@ def _simpler(
     elif all(x is None for x in outcomes) or INCONCLUSIVE not in outcomes:
         verdict, why = UNTESTABLE, "not every level was reached"
     else:
-        verdict, why = INCONCLUSIVE, "less complex, but not significantly, at some level"
+        reasons = []
+        if above:
+            reasons.append(f"{a} more complex, not significantly, at {', '.join(above)}")
+        if len(above) < sum(x == INCONCLUSIVE for x in outcomes):
+            reasons.append("less complex, but not significantly, at some level")
+        unreached = [f"{x:g}" for x, o in zip(claim.levels, outcomes, strict=True) if o is None]
+        if unreached:
+            reasons.append(f"{', '.join(unreached)} not reached")
+        verdict, why = INCONCLUSIVE, "; ".join(reasons)
     return Check(
         claim.id,
         claim.source,

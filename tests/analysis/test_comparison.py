@@ -259,3 +259,14 @@ def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
     few = check_claim(_claim("aggregation-ns-cl-early"), load_runs(tiny, task="aggregation"))
     assert few.verdict == UNTESTABLE
     assert few.ours == "fewer than 3 runs of NS-cl, Fit"
+
+
+def test_an_inconclusive_simpler_claim_says_which_way_the_means_go(study) -> None:
+    """At 0.2 every NS-simple run's least complex solution is 120 and every Fit run's 110: NS
+    is more complex, which at a level of 1e-9 is not significant; 0.9 no run reached."""
+    import dataclasses
+
+    claim = dataclasses.replace(_claim("sharing-ns-simpler"), levels=(0.2, 0.9), alpha=1e-9)
+    check = check_claim(claim, study)
+    assert check.verdict == INCONCLUSIVE
+    assert check.why == "NS-simple more complex, not significantly, at 0.2; 0.9 not reached"
