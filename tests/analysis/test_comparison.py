@@ -137,9 +137,9 @@ def test_claims_that_cannot_be_tested(study) -> None:
 
 
 def test_share_of_runs_is_a_binomial_test(study) -> None:
-    from scipy.stats import binomtest
-
     import dataclasses
+
+    from scipy.stats import binomtest
 
     claim = _claim("sharing-fit-no-viable")
     short = check_claim(claim, study)  # a share at an absolute level needs the paper's size
