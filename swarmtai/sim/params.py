@@ -148,8 +148,9 @@ class SimParams:
                 raise SwarmtaiError(
                     f"sim.{name} must be one of {', '.join(meta['choices'])}, got {value!r}"
                 )
+        top = next(f.metadata["top"] for f in dataclasses.fields(self) if f.name == "charge_delay")
         if self.charge_delay < -1:
-            raise SwarmtaiError(f"sim.charge_delay must be -1 or more, got {self.charge_delay}")
+            raise SwarmtaiError(f"sim.charge_delay must be in -1..{top}, got {self.charge_delay}")
         if not self.robot_radius <= self.wall_margin < self.arena_half:
             raise SwarmtaiError(
                 "sim.wall_margin must lie between the robot radius and the arena's half width"
