@@ -149,16 +149,22 @@ def load_genome(path: str | os.PathLike[str]) -> Genome:
     """Read a genome file; any problem (missing file, bad JSON, invalid genome) is a GenomeError."""
     path = Path(path)
     text = read_input_text(path, "genome file", GenomeError)
-    try:
-        obj = json.loads(text, parse_constant=_reject_constant)
-    except (json.JSONDecodeError, ValueError) as exc:
-        raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
-    except RecursionError:
-        raise GenomeError(f"{path}: JSON nested too deeply") from None
+    obj = _parse_json(text, path)
     try:
         return genome_from_dict(obj)
     except GenomeError as exc:
         raise GenomeError(f"{path}: {exc}") from exc
+
+
+def _parse_json(text: str, path: Path) -> Any:
+    """JSON of a genome or population file; bad JSON, NaN/Infinity or deep nesting is a
+    GenomeError naming the file."""
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except (json.JSONDecodeError, ValueError) as exc:
+        raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
+    except RecursionError:
+        raise GenomeError(f"{path}: JSON nested too deeply") from None
 
 
 def _reject_constant(name: str) -> float:
@@ -215,12 +221,7 @@ def load_population(path: str | os.PathLike[str]) -> list[Genome]:
             raise GenomeError(f"{path}: not a gzip-compressed UTF-8 file ({exc})") from None
     else:
         text = read_input_text(path, "population file", GenomeError)
-    try:
-        obj = json.loads(text, parse_constant=_reject_constant)
-    except (json.JSONDecodeError, ValueError) as exc:
-        raise GenomeError(f"{path}: not valid JSON ({exc})") from exc
-    except RecursionError:
-        raise GenomeError(f"{path}: JSON nested too deeply") from None
+    obj = _parse_json(text, path)
     if not isinstance(obj, dict) or obj.get("format") != POPULATION_FORMAT:
         raise GenomeError(f"{path}: not a {POPULATION_FORMAT} file")
     genomes = obj.get("genomes")
