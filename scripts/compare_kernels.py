@@ -16,7 +16,7 @@ initial genomes, and the same genomes never stopping with no energy drain ("movi
 ``--genomes-from RUN_DIR`` (or a population file, e.g. benchmarks/sharing-evolved.json.gz)
 takes instead the evolved population of a run's checkpoint (its task only), as it is and
 moving. The
-checkouts must share this one's NEAT, tasks and parameters (only kernels/ and
+checkouts must share this one's NEAT, tasks and parameters (only the kernel package and
 swarmtai/sim/taichi_sim.py are taken from each).
 """
 
@@ -33,8 +33,6 @@ from typing import Any
 
 import numpy as np
 
-KERNEL_MODULES = ("geometry", "state", "step")
-
 
 def _load(path: Path, name: str) -> ModuleType:
     spec = importlib.util.spec_from_file_location(name, path)
@@ -45,34 +43,54 @@ def _load(path: Path, name: str) -> ModuleType:
     return module
 
 
+def _kernel_modules() -> dict[str, ModuleType]:
+    return {
+        k: v
+        for k, v in sys.modules.items()
+        if k == "swarmtai.kernels" or k.startswith("swarmtai.kernels.")
+    }
+
+
 def load_build(root: Path, tag: int) -> tuple[ModuleType, ModuleType]:
-    """(step, taichi_sim) of the checkout at ``root``, loaded under names of their own; while
-    they load, ``swarmtai.kernels.*`` resolves to the checkout's own kernel modules."""
-    saved = {k: v for k, v in sys.modules.items() if k.startswith("swarmtai.kernels.")}
-    modules: dict[str, ModuleType] = {}
+    """(kernel launch module, taichi_sim) of the checkout at ``root``: while they load, the
+    package ``swarmtai.kernels`` is the checkout's own (``swarmtai/kernels/``, or ``kernels/``
+    before the kernel was split into modules), so its modules import each other; afterwards
+    this checkout's package is back in place and the loaded modules keep their own."""
+    folder = root / "swarmtai" / "kernels"
+    if not (folder / "launch.py").exists():
+        folder = root / "kernels"
+    saved = _kernel_modules()
+    for key in saved:
+        del sys.modules[key]
     try:
-        for name in KERNEL_MODULES:
-            path = root / "kernels" / f"{name}.py"
-            if path.exists():
-                modules[name] = _load(path, f"build{tag}_{name}")
-                sys.modules[f"swarmtai.kernels.{name}"] = modules[name]
+        spec = importlib.util.spec_from_file_location(
+            "swarmtai.kernels", folder / "__init__.py", submodule_search_locations=[str(folder)]
+        )
+        if spec is None or spec.loader is None:
+            raise ImportError(f"cannot load {folder}")
+        package = importlib.util.module_from_spec(spec)
+        sys.modules["swarmtai.kernels"] = package
+        spec.loader.exec_module(package)
+        name = "launch" if (folder / "launch.py").exists() else "step"
+        step = importlib.import_module(f"swarmtai.kernels.{name}")
         front = _load(root / "swarmtai" / "sim" / "taichi_sim.py", f"build{tag}_taichi_sim")
+        front.KERNEL_MODULES = _kernel_modules()  # what the front end imports when it runs
     finally:
-        for key in [k for k in sys.modules if k.startswith("swarmtai.kernels.")]:
+        for key in _kernel_modules():
             del sys.modules[key]
         sys.modules.update(saved)
-    return modules["step"], front
+    return step, front
 
 
 def simulator(step: ModuleType, front: ModuleType, task: Any, params: Any, recompute: bool) -> Any:
-    import swarmtai.kernels.step as ours
-
-    for name in ("N_SCRATCH", "N_WORLD"):  # older front ends import these from the step module
-        if hasattr(step, name):
-            setattr(ours, name, getattr(step, name))
     if recompute:
         front.feedforward = lambda b: np.zeros(b.n_genomes, np.int32)
-    sim = front.TaichiSimulator(task, params)
+    saved = _kernel_modules()
+    sys.modules.update(front.KERNEL_MODULES)
+    try:
+        sim = front.TaichiSimulator(task, params)
+    finally:
+        sys.modules.update(saved)
     sim._step = step
     return sim
 

@@ -12,7 +12,7 @@ Start with :mod:`swarmtai.api`, the public API the notebooks use. The parts:
 - :mod:`swarmtai.tasks` -- aggregation and resource sharing: placement, fitness, behaviours.
 - :mod:`swarmtai.sim` -- the simulator's contract (``WorldSpec``), parameters, the Taichi front
   end and the NumPy reference; the one ``ti.init``.
-- :mod:`swarmtai.kernels` -- the Taichi kernels (the fused step).
+- :mod:`swarmtai.kernels` -- the Taichi kernels: one module per model step, one kernel.
 - :mod:`swarmtai.evolve`, :mod:`swarmtai.runs` -- the evolution loop and the run directory.
 - :mod:`swarmtai.analysis` -- many-run analysis, ``report`` and the paper comparison.
 - :mod:`swarmtai.sweep`, :mod:`swarmtai.reproduce` -- runs on Ray, and the studies.

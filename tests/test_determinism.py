@@ -36,7 +36,7 @@ def test_same_batch_twice_is_bit_identical(taichi_sims) -> None:
 
 def test_new_batches_do_not_recompile(taichi_sims) -> None:
     """Different genome counts, network sizes and trial counts reuse the compiled kernel."""
-    from swarmtai.kernels.step import run_step
+    from swarmtai.kernels.launch import run_step
 
     sim = taichi_sims["aggregation"]
     sim.run(*_batch(sim, 2, 3, 2), steps=60)

@@ -65,23 +65,25 @@ def test_a_world_the_kernel_does_not_compute_is_refused() -> None:
 
 def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) -> None:
     """Swapping two arguments of the same type would compile and compute garbage; the front end
-    passes every argument by keyword from swarmtai.kernels.step.ARGUMENTS, and the kernel's
+    passes every argument by keyword from swarmtai.kernels.launch.ARGUMENTS, and the kernel's
     signature lists exactly those names, in that order."""
     import inspect
 
-    from swarmtai.kernels import step
+    from swarmtai.kernels import launch
 
-    signature = inspect.signature(step.run_step._primal.func)
-    assert tuple(signature.parameters) == step.ARGUMENTS
-    assert step.ARGUMENTS[: len(step.CONTROL)] == (
-        "sharing",
+    signature = inspect.signature(launch.run_step._primal.func)
+    assert tuple(signature.parameters) == launch.ARGUMENTS
+    assert launch.ARGUMENTS[: len(launch.CONTROL)] == (
+        "energy",
         "trace",
         "phase",
         "grid",
         "t0",
         "t1",
+        "n_worlds",
+        "n_robots",
     )
-    assert len(set(step.ARGUMENTS)) == len(step.ARGUMENTS)
+    assert len(set(launch.ARGUMENTS)) == len(launch.ARGUMENTS)
 
 
 def test_the_notebooks_use_only_the_public_api() -> None:

@@ -30,9 +30,9 @@ def assert_same(ref, other) -> None:
 
 def _state_in_arrays(monkeypatch) -> None:
     """Make the world layout keep every swarm's state in the arrays (as for large swarms)."""
-    from swarmtai.kernels import step
+    from swarmtai.kernels import launch
 
-    monkeypatch.setattr(step, "LOCAL_ROBOTS", 0)
+    monkeypatch.setattr(launch, "LOCAL_ROBOTS", 0)
 
 
 @pytest.mark.parametrize(

@@ -19,6 +19,7 @@ from tests.genomes import always_stop
 
 def _atan2_near(y: np.ndarray, x: np.ndarray) -> np.ndarray:
     import taichi as ti
+
     from swarmtai.kernels.geometry import atan2_near
 
     @ti.kernel

@@ -4,10 +4,10 @@ Buffers are allocated once at capacity and grown geometrically when a larger bat
 new generation of the same world reuses them; the kernel takes arrays as ndarrays and so is never
 recompiled for a new batch or network size (docs/performance.md).
 
-Two layouts (``kernels/step.py``): on the CPU one launch runs all steps, parallel over worlds,
-on NumPy arrays the kernel reads in place; on a GPU the robot-parallel layout runs three
-launches per step on Taichi ndarrays that stay on the device until the batch is done. Both give
-the same results (``tests/test_layouts.py``); ``layout=`` and ``device_arrays=`` choose
+Two layouts (:mod:`swarmtai.kernels.launch`): on the CPU one launch runs all steps, parallel
+over worlds, on NumPy arrays the kernel reads in place; on a GPU the robot-parallel layout runs
+three launches per step on Taichi ndarrays that stay on the device until the batch is done. Both
+give the same results (``tests/sim/test_layouts.py``); ``layout=`` and ``device_arrays=`` choose
 explicitly.
 """
 
@@ -97,7 +97,7 @@ class _Buffers:
         """The state and record arrays under the kernel's argument names."""
         return {
             "pose": self.pose,
-            "energy": self.energy,
+            "robot_energy": self.energy,
             "death": self.death,
             "values": self.values,
             "scratch": self.scratch,
@@ -168,11 +168,11 @@ class TaichiSimulator:
         a GPU); ``launch_steps`` cuts the world layout's one launch into launches of that many
         steps (the state waits in the arrays between them; the results are the same)."""
         backend.init(arch)
-        from swarmtai.kernels import step  # imported after ti.init, on first use
+        from swarmtai.kernels import launch  # imported after ti.init, on first use
 
         if layout not in ("auto", "world", "robot"):
             raise ValueError(f"unknown layout {layout!r}")
-        self._step = step
+        self._step = launch
         self.spec = world_spec(world)
         self.params = params or SimParams()
         self.arch = arch
@@ -254,9 +254,7 @@ class TaichiSimulator:
             inputs = {name: _to_device(x) for name, x in inputs.items()}
         tr = self._trace_arrays(n_w, steps, n_r, trace) if trace else self._untraced
         scalars = {
-            "n_worlds": n_w,
             "n_trials": n_t,
-            "n_robots": n_r,
             "n_inputs": spec.n_inputs,
             "sample_every": p.sample_every,
             "n_obs_rays": p.obstacle_rays,
@@ -270,7 +268,9 @@ class TaichiSimulator:
             "charge_delay": p.charge_delay,
             "revive": int(p.revive),
         }
+        ints = np.array([scalars[name] for name in k.SCALARS], np.int32)
         arrays = {
+            "ints": _to_device(ints) if self.device else ints,
             **inputs,
             **buf.state(),
             "tr_pose": tr["pose"],
@@ -283,13 +283,14 @@ class TaichiSimulator:
 
         def launch(phase: int, t0: int, t1: int) -> None:
             kernel(
-                sharing=spec.energy,
+                energy=spec.energy,
                 trace=trace,
                 phase=phase,
                 grid=grid_n > 1,
                 t0=t0,
                 t1=t1,
-                **scalars,
+                n_worlds=n_w,
+                n_robots=n_r,
                 **arrays,
             )
 

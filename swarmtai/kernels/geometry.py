@@ -119,17 +119,3 @@ def half_turn(h: ti.f32):
         sinc = ti.sin(h) / h
         cos_h = ti.cos(h)
     return sinc, cos_h
-
-
-@ti.func
-def squash(code: ti.i32, x: ti.f32):
-    """Output nodes: logistic sigmoid; hidden nodes (code 1): tanh, in an overflow-safe form."""
-    out = 0.0
-    if code == 1:
-        e = ti.exp(-2.0 * ti.abs(x))
-        out = (1.0 - e) / (1.0 + e)
-        if x < 0.0:
-            out = -out
-    else:
-        out = 1.0 / (1.0 + ti.exp(-x))
-    return out

@@ -1,8 +1,9 @@
 """A world's state as the step's functions see it: one column per quantity, indexed by robot.
 
-The step's functions (``kernels/step.py``) read and write a world's state through a
-:data:`State`: ``S.x[r]`` is robot ``r``'s x, ``S.energy[r]`` its energy, ``S.world[W_OWNER]``
-the station's owner, ``S.stats[k]`` statistic ``k``. The same functions run on two stores:
+The step's functions (:mod:`swarmtai.kernels.world` and the modules it composes) read and
+write a world's state through a :data:`State`: ``S.x[r]`` is robot ``r``'s x, ``S.energy[r]``
+its energy, ``S.world[W_OWNER]`` the station's owner, ``S.stats[k]`` statistic ``k``. The same
+functions run on two stores:
 
 - :func:`array_state`: columns of the kernel's arrays (``pose[w, r, 0]`` is ``S.x[r]``), as
   the robot-parallel layout needs, where every phase is its own launch, and as large swarms
@@ -45,7 +46,7 @@ ROBOT_COLUMNS = (
 """Per-robot quantities: the pose (x, y, th), the energy (float64), the step of death (-1:
 alive), then the step's scratch: wheel speeds, proposed pose, start position, and whether the
 proposed move is accepted (1.0) or not (0.0), and the cos and sin of the heading."""
-State = namedtuple("State", (*ROBOT_COLUMNS, "world", "stats"))
+State = namedtuple("State", (*ROBOT_COLUMNS, "world", "stats"))  # type: ignore[misc]
 """A world's state: the robot columns, the world slots (station: selected robot, anchor x and y,
 permanence, robot charged in the last station step) and
 the float64 statistics (swarmtai.sim.result.STAT_NAMES)."""
@@ -67,6 +68,18 @@ LOCAL_ROBOTS = 8
 keep their state in the arrays."""
 
 
+def element(array, *indices):
+    """``array[indices]`` of a kernel's array argument, in Python code that runs while the kernel
+    compiles (a helper such as :func:`~swarmtai.kernels.constants.kernel_constants` or a
+    :class:`_Column`, outside the kernel's own body, where Taichi rewrites subscripts itself).
+
+    Taichi's private ``subscript`` and ``expr_init`` (:func:`variable`) are the only way to
+    build these expressions from plain Python; the whole thread-local state rests on them. If a
+    Taichi upgrade moves them, every kernel fails to compile (every simulator test fails), not
+    silently."""
+    return subscript(None, array, *indices)
+
+
 class _Column:
     """Robot ``r``'s entry of world ``w`` in an array: ``array[w, r]``, or ``array[w, r, k]``
     for a column ``k`` of a three-dimensional array; ``column[r]`` reads and assigns it."""
@@ -76,17 +89,17 @@ class _Column:
 
     def __getitem__(self, r):
         if self.k is None:
-            return subscript(None, self.array, self.w, r)
-        return subscript(None, self.array, self.w, r, self.k)
+            return element(self.array, self.w, r)
+        return element(self.array, self.w, r, self.k)
 
 
 def array_state(A, w):
-    """World ``w``'s state as columns of the kernel's arrays (``A``: step.Arrays)."""
+    """World ``w``'s state as columns of the kernel's arrays (``A``: launch.Arrays)."""
     pose = {name: _Column(A.pose, w, k) for k, name in enumerate(("x", "y", "th"))}
     scratch = {name: _Column(A.scratch, w, k) for k, name in enumerate(SCRATCH)}
     return State(
         **pose,
-        energy=_Column(A.energy, w),
+        energy=_Column(A.robot_energy, w),
         death=_Column(A.death, w),
         **scratch,
         world=_Column(A.world, w),

@@ -1,0 +1,154 @@
+"""The kernel's constants: the rule codes, and every value a launch computes once from its
+parameters (:func:`kernel_constants`), as the step's functions see them (``C.half``, ...).
+
+The float64 parameter vector's slots are :data:`swarmtai.sim.params.KERNEL_PARAMS`, the integer
+vector's :data:`SCALARS`; the front end (``swarmtai.sim.taichi_sim``) packs both by name.
+"""
+
+from collections import namedtuple
+
+import taichi as ti
+
+from swarmtai.kernels.rings import ring_of
+from swarmtai.kernels.state import element, variable
+from swarmtai.sim import layout
+from swarmtai.sim.layout import SECTORS
+from swarmtai.sim.params import KERNEL_PARAMS
+
+f32, f64 = ti.f32, ti.f64
+
+# Rule codes, in the order of swarmtai.sim.params' choices (COLLISIONS, CHARGE_SELECTS,
+# CHARGING_INPUTS, ENERGY_ORDERS): the front end passes each rule's index.
+STOP, SLIDE = range(2)
+NEAREST, STILL = range(2)
+INPUT_SELECTED, INPUT_CHARGED = range(2)
+CHARGE_FIRST, TOGETHER = range(2)
+
+FAR_SQ = 1.0e30
+"""A squared distance beyond any arena's (the station's search for the nearest robot)."""
+N_OUT = layout.SHARING.n_outputs
+"""Network outputs: left wheel, right wheel, stop (§3.1; both worlds have the same)."""
+
+SCALARS = (
+    "n_trials",
+    "n_inputs",
+    "sample_every",
+    "n_obs_rays",
+    "n_rob_rays",
+    "n_sta_rays",
+    "node_stride",
+    "lanes",
+    "grid_n",
+    "sensor_period",
+    "collision",
+    "charge_select",
+    "charge_delay",
+    "charging_input",
+    "energy_order",
+    "revive",
+)
+"""The slots of the kernel's integer vector ``ints``, by name."""
+
+Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these are a table)
+    "Consts",
+    (
+        *SCALARS,
+        "n_robots",
+        "grid",
+        "half",
+        "rad",
+        "wheel_base",
+        "vmax",
+        "dt",
+        "dt64",
+        "obs_range",
+        "rob_range",
+        "sta_range",
+        "sta_start",
+        "emax",
+        "drain_idle",
+        "drain_motor",
+        "charge_gain",
+        "wheel_scale",
+        "tol_sq",
+        "two_r_sq",
+        "limit",
+        "obs_reach_sq",
+        "rob_reach_sq",
+        "sta_reach",
+        "count_sq",
+        "charge_distance_sq",
+        "wall_slide",
+        "robot_slide",
+        "cell_size",
+        "obs_ring",
+        "rob_ring",
+        "sta_ring",
+    ),
+)
+"""A launch's constants: the integer scalars, the robots per world and the compile-time
+``grid`` flag, then the parameters and what follows from them (float32 for the physics,
+float64 for the energy), and the three rings (:class:`~swarmtai.kernels.rings.Ring`)."""
+
+
+def kernel_constants(params, ints, n_robots, grid):
+    """The :data:`Consts` of a launch, computed once in the kernel's prologue (each a variable
+    of the kernel, not recomputed at every use; called at compile time with the kernel's
+    ``params`` and ``ints`` arrays). Each value is computed as the docstrings of the step's
+    functions and the NumPy reference say, in the same precision, so that both round alike."""
+    p = {name: element(params, k) for k, name in enumerate(KERNEL_PARAMS)}
+    values = {name: variable(element(ints, k)) for k, name in enumerate(SCALARS)}
+
+    def f(name):
+        return variable(ti.cast(p[name], f32))
+
+    rad, half = f("robot_radius"), f("arena_half")
+    vmax = f("max_speed")
+    obs_range, rob_range = f("obstacle_range"), f("robot_range")
+    sta_range, sta_radius, sta_start = (
+        f("station_range"),
+        f("station_radius"),
+        f("station_ray_start"),
+    )
+    count_range = f("count_range")
+    n_obs, n_rob, n_sta = values["n_obs_rays"], values["n_rob_rays"], values["n_sta_rays"]
+    derived = {
+        "n_robots": n_robots,
+        "grid": grid,
+        "half": half,
+        "rad": rad,
+        "wheel_base": f("wheel_base"),
+        "vmax": vmax,
+        "dt": f("dt"),
+        "dt64": p["dt"],
+        "obs_range": obs_range,
+        "rob_range": rob_range,
+        "sta_range": sta_range,
+        "sta_start": sta_start,
+        "emax": p["energy_max"],
+        "drain_idle": p["drain_idle"],
+        "drain_motor": p["drain_motor"],
+        "charge_gain": p["charge_rate"] * p["dt"],
+        # 1 / (2 vmax), with the float32 vmax the wheel speeds were computed with: a product,
+        # not a quotient, so the compiler has no division to rewrite differently in the two
+        # state stores (tests/sim/test_layouts.py fails if it does)
+        "wheel_scale": 0.5 / ti.cast(vmax, f64),
+        "tol_sq": ti.cast(p["charge_tolerance"] * p["charge_tolerance"], f32),
+        "two_r_sq": 4.0 * rad * rad,
+        "limit": half - rad,
+        "obs_reach_sq": (2.0 * rad + obs_range) * (2.0 * rad + obs_range),
+        "rob_reach_sq": (2.0 * rad + rob_range) * (2.0 * rad + rob_range),
+        "sta_reach": sta_start + sta_range + sta_radius,
+        "count_sq": count_range * count_range,
+        "charge_distance_sq": ti.cast(p["charge_distance"] * p["charge_distance"], f32),
+        "wall_slide": f("wall_slide"),
+        "robot_slide": f("robot_slide"),
+        "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
+        "obs_ring": ring_of(0, n_obs, rad),
+        "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
+        "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),
+    }
+    for name, value in derived.items():
+        if name not in ("grid", "n_robots", "obs_ring", "rob_ring", "sta_ring"):
+            derived[name] = variable(value)
+    return Consts(**values, **derived)

@@ -1,0 +1,97 @@
+"""Steps 3, 4 and 6: actuate, propose the move, apply it (paper §3.1; docs/model.md).
+
+The move is the exact arc of the differential drive (:func:`~swarmtai.kernels.geometry.arc_move`);
+it is only proposed here, kept in the scratch slots until collide
+(:mod:`~swarmtai.kernels.collide`) accepts or refuses it, and applied once every robot's move is
+decided.
+"""
+
+import taichi as ti
+
+from swarmtai.kernels.constants import N_OUT
+from swarmtai.kernels.geometry import arc_move
+from swarmtai.kernels.network import robot_values
+from swarmtai.sim import layout
+from swarmtai.sim.layout import STOP_THRESHOLD
+
+f32, i32 = ti.f32, ti.i32
+
+wheel_speed = ti.func(layout.wheel_speed)
+
+
+@ti.func
+def actuate(A: ti.template(), C: ti.template(), me: i32, cur: i32):
+    """Step 3, actuate (§3.1): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
+    output ``o2`` above STOP_THRESHOLD sets both to 0. Returns (vl, vr)."""
+    vl = ti.cast(0.0, f32)
+    vr = ti.cast(0.0, f32)
+    out = me + cur * C.lanes  # output o's value: out + 2 (n_inputs + o) lanes
+    if A.values[out + 2 * (C.n_inputs + 2) * C.lanes] <= STOP_THRESHOLD:
+        vl = wheel_speed(A.values[out + 2 * C.n_inputs * C.lanes], C.vmax)
+        vr = wheel_speed(A.values[out + 2 * (C.n_inputs + 1) * C.lanes], C.vmax)
+    return vl, vr
+
+
+@ti.func
+def propose_move(
+    C: ti.template(),
+    S: ti.template(),
+    r: i32,
+    px: f32,
+    py: f32,
+    th: f32,
+    c: f32,
+    s: f32,
+    vl: f32,
+    vr: f32,
+):
+    """Step 4, propose move: the exact arc of the differential drive (docs/model.md), kept in
+    the scratch slots with the wheel speeds and the start position until collide and apply."""
+    qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.wheel_base, C.dt)
+    S.oldx[r] = px
+    S.oldy[r] = py
+    S.vl[r] = vl
+    S.vr[r] = vr
+    S.qx[r] = qx
+    S.qy[r] = qy
+    S.qth[r] = qth
+
+
+@ti.func
+def act(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    r: i32,
+    t: i32,
+    trace: ti.template(),
+):
+    """Steps 3-4 for robot ``r`` at step ``t``: actuate, then propose the move; a dead robot
+    proposes to stay. With ``trace``, the robot's inputs and outputs of the step."""
+    vl = ti.cast(0.0, f32)
+    vr = ti.cast(0.0, f32)
+    if S.death[r] < 0:
+        me = robot_values(C, w, r)
+        cur = t % 2
+        left, right = actuate(A, C, me, cur)
+        vl = left
+        vr = right
+        if ti.static(trace):
+            for i in range(C.n_inputs + N_OUT):
+                value = A.values[me + (2 * i + cur) * C.lanes]
+                if i < C.n_inputs:
+                    A.tr_in[w, t, r, i] = value
+                else:
+                    A.tr_out[w, t, r, i - C.n_inputs] = value
+    propose_move(C, S, r, S.x[r], S.y[r], S.th[r], S.cos[r], S.sin[r], vl, vr)
+
+
+@ti.func
+def apply_moves(A: ti.template(), C: ti.template(), S: ti.template(), w: i32):
+    """Step 6, apply: every accepted move takes effect; every robot takes its new heading."""
+    for r in range(C.n_robots):
+        if S.ok[r] != 0.0:  # the move is allowed (written as 0.0 or 1.0)
+            S.x[r] = S.qx[r]
+            S.y[r] = S.qy[r]
+        S.th[r] = S.qth[r]

@@ -1,0 +1,115 @@
+"""Step 1, sense (paper §3.1, §4.1; docs/model.md, Sensors): a robot's readings, written into
+its input slots on every ``sensor_period``-th step (the original's 5 Hz sensors); in between every
+input holds its last reading (:func:`~swarmtai.kernels.network.set_input` writes both slots).
+"""
+
+import taichi as ti
+
+from swarmtai.kernels.constants import INPUT_SELECTED
+from swarmtai.kernels.geometry import ray_walls
+from swarmtai.kernels.grid import cell_robot, cell_robots, neighbour_cells
+from swarmtai.kernels.network import robot_values, set_input
+from swarmtai.kernels.rings import cast_ring
+from swarmtai.kernels.state import W_CHARGED, W_OWNER
+from swarmtai.sim import layout
+from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
+from swarmtai.sim.layout import OBSTACLE as OBS
+
+f32, i32 = ti.f32, ti.i32
+
+reading = ti.func(layout.reading)
+
+
+@ti.func
+def is_sensor_step(C: ti.template(), t: i32) -> i32:
+    """Whether step ``t`` is a sensor update (every ``sensor_period``-th step, 5 Hz by default)."""
+    return 1 if t % C.sensor_period == 0 else 0
+
+
+@ti.func
+def perceive(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    r: i32,
+    sensing: i32,
+    energy: ti.template(),
+):
+    """Step 1 for robot ``r``: its heading's cos and sin (the step's one pair of trigonometric
+    calls; the move uses them too) and, if it lives and the step is a sensor update
+    (``sensing``), its readings, from the poses at the start of the step."""
+    c = ti.cos(S.th[r])
+    s = ti.sin(S.th[r])
+    S.cos[r] = c
+    S.sin[r] = s
+    if S.death[r] < 0 and sensing:
+        sense(A, C, S, w, r, S.x[r], S.y[r], c, s, robot_values(C, w, r), energy)
+
+
+@ti.func
+def sense(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    r: i32,
+    px: f32,
+    py: f32,
+    c: f32,
+    s: f32,
+    me: i32,
+    energy: ti.template(),
+):
+    """Sense (paper §3.1, §4.1): write robot ``r``'s readings into its input slots (``me``:
+    :func:`robot_values`): ray-cast obstacle and robot rings, then the count sensor
+    (aggregation) or the station ring, energy and charging flag (energy); a ring reads
+    ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's centre
+    and see only the station, which nothing occludes (the original's
+    ``setChargingStationSensor``); the charging flag is +1 while the station holds the robot
+    (``charging_input = selected``, the original's ``isCharging``) or if the last station step
+    charged it (``charged``)."""
+    obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
+    rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
+    # walls, only when one is within the obstacle sensor's reach
+    reach = C.rad + C.obs_range
+    if C.half - ti.abs(px) < reach or C.half - ti.abs(py) < reach:
+        for i in ti.static(range(SECTORS)):
+            for j in range(C.n_obs_rays):
+                k = i * C.n_obs_rays + j
+                ux = c * A.rays[k, 0] - s * A.rays[k, 1]
+                uy = s * A.rays[k, 0] + c * A.rays[k, 1]
+                d = ray_walls(px + C.rad * ux, py + C.rad * uy, ux, uy, C.half)
+                obs[i] = ti.min(obs[i], d)
+    near = 0
+    x0, x1, y0, y1 = neighbour_cells(A, C, w, r)
+    for cx in range(x0, x1 + 1):
+        for cy in range(y0, y1 + 1):
+            q0, q1 = cell_robots(A, C, w, cx, cy)
+            for q in range(q0, q1):
+                j = cell_robot(A, C, w, q)
+                if j != r:
+                    qx = S.x[j]
+                    qy = S.y[j]
+                    d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
+                    if d_sq < C.count_sq:
+                        near += 1
+                    if d_sq < C.obs_reach_sq:
+                        cast_ring(obs, A.rays, C.obs_ring, c, s, px, py, C.rad, qx, qy)
+                    if d_sq < C.rob_reach_sq:
+                        cast_ring(rob, A.rays, C.rob_ring, c, s, px, py, C.rad, qx, qy)
+    for k in ti.static(range(SECTORS)):
+        set_input(A, C, me, OBS + k, reading(obs[k], C.obs_range))
+        set_input(A, C, me, ROBOT + k, reading(rob[k], C.rob_range))
+    if ti.static(energy):
+        sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
+        if px * px + py * py < C.sta_reach * C.sta_reach:
+            cast_ring(sta, A.rays, C.sta_ring, c, s, px, py, C.sta_start, 0.0, 0.0)
+        for k in ti.static(range(SECTORS)):
+            set_input(A, C, me, STATION + k, reading(sta[k], C.sta_range))
+        set_input(A, C, me, ENERGY, ti.cast(reading(S.energy[r], C.emax), f32))
+        flag = W_OWNER if C.charging_input == INPUT_SELECTED else W_CHARGED
+        charging = ti.cast(S.world[flag], i32) == r
+        set_input(A, C, me, CHARGING, 1.0 if charging else -1.0)
+    else:
+        set_input(A, C, me, COUNT, reading(ti.cast(near, f32), ti.cast(C.n_robots - 1, f32)))

@@ -1,0 +1,181 @@
+"""One step of one world, as docs/model.md numbers it and :mod:`swarmtai.sim.reference` mirrors
+it, composed from the model's steps (each a ``ti.func`` in its own module, with its rule in its
+docstring):
+
+1. sense (:mod:`~swarmtai.kernels.sense`), on every ``sensor_period``-th step;
+2. network (:mod:`~swarmtai.kernels.network`);
+3. actuate and 4. propose move (:mod:`~swarmtai.kernels.motion`);
+5. collide (:mod:`~swarmtai.kernels.collide`): the stop rule or the slide rule;
+6. apply (:mod:`~swarmtai.kernels.motion`);
+7. station (:mod:`~swarmtai.kernels.station`) and 8. energy (:mod:`~swarmtai.kernels.energy`),
+   with the energy model (the sharing task);
+9. record (:mod:`~swarmtai.kernels.record`).
+
+Steps 1-4 are one robot's (:func:`control`) or, in the WORLD layout, the swarm's
+(:func:`control_swarm`: every robot perceives, the networks run side by side, every robot
+acts); 6-9 are one world's (:func:`finish_step`, which then rebuilds the neighbour grid for the
+next step). :func:`run_world` is a world's whole time loop; :mod:`~swarmtai.kernels.launch`
+drives these in either layout.
+"""
+
+import taichi as ti
+
+from swarmtai.kernels.collide import collide, slide
+from swarmtai.kernels.constants import STOP
+from swarmtai.kernels.energy import update_energy
+from swarmtai.kernels.grid import build_grid
+from swarmtai.kernels.motion import act, apply_moves
+from swarmtai.kernels.network import evaluate, evaluate_swarm, repeat, robot_values, thinks
+from swarmtai.kernels.record import record
+from swarmtai.kernels.sense import is_sensor_step, perceive
+from swarmtai.kernels.state import (
+    ALIVE,
+    N_STATS,
+    W_ANCHOR_X,
+    W_ANCHOR_Y,
+    W_CHARGED,
+    W_OWNER,
+    W_PERMANENCE,
+    array_state,
+    copy_state,
+    world_state,
+)
+from swarmtai.kernels.station import update_station
+from swarmtai.sim.layout import POSE
+
+i32 = ti.i32
+
+
+@ti.func
+def start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: ti.template()):
+    """The start state of world ``w`` (its own start poses, full energy, zero network state)."""
+    for r in range(C.n_robots):
+        for k in ti.static(range(POSE)):
+            S[k][r] = A.init_pose[w, r, k]  # S.x, S.y, S.th
+        S.energy[r] = C.emax
+        S.death[r] = ALIVE
+        if ti.static(trace):
+            for k in ti.static(range(POSE)):
+                A.tr_pose[w, 0, r, k] = S[k][r]
+            A.tr_energy[w, 0, r] = C.emax
+    for i in range(C.node_stride * C.lanes):  # every robot's node values (and spare lanes)
+        A.values[w * C.node_stride * C.lanes + i] = 0.0
+    for k in ti.static(range(N_STATS)):
+        S.stats[k] = 0.0
+    S.world[W_OWNER] = -1.0
+    S.world[W_ANCHOR_X] = 0.0
+    S.world[W_ANCHOR_Y] = 0.0
+    S.world[W_PERMANENCE] = 0.0
+    S.world[W_CHARGED] = -1.0
+    if ti.static(C.grid):
+        build_grid(A, C, S, w)
+
+
+@ti.func
+def control(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    r: i32,
+    t: i32,
+    energy: ti.template(),
+    trace: ti.template(),
+):
+    """Steps 1-4 for robot ``r`` of world ``w`` at step ``t`` (one robot: the robot-parallel
+    layout and large swarms): perceive, network, actuate, propose move."""
+    sensing = is_sensor_step(C, t)
+    g = w // C.n_trials
+    perceive(A, C, S, w, r, sensing, energy)
+    if S.death[r] < 0:
+        me = robot_values(C, w, r)
+        if thinks(A, g, sensing):
+            evaluate(A, C, g, me, t % 2)
+        else:
+            repeat(A, C, g, me, t % 2, 1)
+    act(A, C, S, w, r, t, trace)
+
+
+@ti.func
+def control_swarm(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    t: i32,
+    energy: ti.template(),
+    trace: ti.template(),
+):
+    """Steps 1-4 for every robot of world ``w`` at step ``t`` (the WORLD layout): each robot
+    perceives, the swarm's networks run side by side (:func:`evaluate_swarm`), each robot
+    actuates and proposes its move. The same as :func:`control` robot by robot: sensing reads
+    the poses at the start of the step and the moves are only proposed."""
+    sensing = is_sensor_step(C, t)
+    g = w // C.n_trials
+    for r in range(C.n_robots):
+        perceive(A, C, S, w, r, sensing, energy)
+    if thinks(A, g, sensing):
+        evaluate_swarm(A, C, S, g, w, t % 2)
+    else:
+        repeat(A, C, g, robot_values(C, w, 0), t % 2, C.lanes)
+    for r in range(C.n_robots):
+        act(A, C, S, w, r, t, trace)
+
+
+@ti.func
+def finish_step(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    t: i32,
+    energy: ti.template(),
+    trace: ti.template(),
+):
+    """Steps 6-9 of world ``w``, once every robot's move is decided: apply, station, energy
+    (energy), record; then the neighbour grid is rebuilt for the next step."""
+    apply_moves(A, C, S, w)
+    charged = -1
+    if ti.static(energy):
+        charged = update_station(A, C, S, w)
+        update_energy(A, C, S, w, t, charged)
+    record(A, C, S, w, t, charged, energy, trace)
+    if ti.static(C.grid):
+        build_grid(A, C, S, w)
+
+
+@ti.func
+def run_world(
+    A: ti.template(),
+    C: ti.template(),
+    w: i32,
+    t0: i32,
+    t1: i32,
+    local: ti.template(),
+    energy: ti.template(),
+    trace: ti.template(),
+):
+    """Steps ``t0 .. t1 - 1`` of world ``w`` on one thread (the WORLD layouts), starting it when
+    ``t0 == 0``, otherwise continuing from the arrays. With ``local`` the thread keeps the
+    world's state in its own variables from the first step to the last and stores it back at
+    the end (:mod:`~swarmtai.kernels.state`; without it, WORLD_ARRAYS, every step reads and
+    writes the arrays, for swarms larger than LOCAL_ROBOTS)."""
+    S = ti.static(world_state(A, w, local=local))
+    if t0 == 0:
+        start(A, C, S, w, trace)
+    elif ti.static(local):
+        copy_state(S, ti.static(array_state(A, w)), C.n_robots)
+    for t in range(t0, t1):
+        if ti.static(local):
+            control_swarm(A, C, S, w, t, energy, trace)
+        else:
+            for r in range(C.n_robots):
+                control(A, C, S, w, r, t, energy, trace)
+        if C.collision == STOP:
+            for r in range(C.n_robots):
+                collide(A, C, S, w, r)
+        else:
+            slide(A, C, S, w)
+        finish_step(A, C, S, w, t, energy, trace)
+    if ti.static(local):
+        copy_state(ti.static(array_state(A, w)), S, C.n_robots)
