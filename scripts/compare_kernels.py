@@ -10,8 +10,8 @@ ratios to the first. Run from the repository root:
     git worktree add /tmp/before HEAD~1
     python scripts/compare_kernels.py /tmp/before . [--steps 1000] [--rounds 6] [--recompute]
 
-``--recompute`` disables the feedforward shortcut (every network computed every step, as for
-the recurrent networks of later generations). Populations as in `swarmtai bench sim`: random
+``--recompute`` computes every network on every step (no held-step shortcut, or, before it,
+no copy of feedforward networks). Populations as in `swarmtai bench sim`: random
 initial genomes, and the same genomes never stopping with no energy drain ("moving");
 ``--genomes-from RUN_DIR`` (or a population file, e.g. benchmarks/sharing-evolved.json.gz)
 takes instead the evolved population of a run's checkpoint (its task only), as it is and
@@ -83,13 +83,18 @@ def load_build(root: Path, tag: int) -> tuple[ModuleType, ModuleType]:
 
 
 def simulator(step: ModuleType, front: ModuleType, task: Any, params: Any, recompute: bool) -> Any:
-    if recompute:
+    options: dict[str, Any] = {}
+    if recompute and hasattr(front, "feedforward"):  # before held steps: the feedforward flag
         front.feedforward = lambda b: np.zeros(b.n_genomes, np.int32)
+    elif recompute:
+        options["held_steps"] = False
     saved = _kernel_modules()
     sys.modules.update(front.KERNEL_MODULES)
     try:
-        sim = front.TaichiSimulator(task, params)
+        sim = front.TaichiSimulator(task, params, **options)
     finally:
+        for key in _kernel_modules():
+            del sys.modules[key]
         sys.modules.update(saved)
     sim._step = step
     return sim
@@ -136,9 +141,7 @@ def main() -> None:
         genomes = evolved or [fully_connected(task.n_inputs, 3, rng) for _ in range(args.genomes)]
         for case, (population, params) in cases(genomes, SimParams()).items():
             rng = np.random.default_rng(1)
-            poses = random_poses(
-                args.trials, task.n_robots, params, rng, avoid_station=task.sharing
-            )
+            poses = random_poses(args.trials, task.n_robots, params, rng, energy=task.energy)
             phenotypes = [compile_genome(g) for g in population]
             sims = [simulator(s, f, task, params, args.recompute) for s, f in builds]
             for sim in sims:

@@ -127,7 +127,7 @@ def evaluate_handmade(genome: Genome, trials: int, seed: int, legacy: bool) -> d
     task = get_task("sharing")
     params = dataclasses.replace(SimParams(), **LEGACY_STATION) if legacy else SimParams()
     rng = np.random.default_rng(seed)
-    poses = random_poses(trials, task.n_robots, params, rng, avoid_station=True)
+    poses = random_poses(trials, task.n_robots, params, rng, energy=True)
     ev = evaluate(task, TaichiSimulator(task, params), [genome], poses)
     survivors = ev.result.survivors[0]
     return {

@@ -28,7 +28,7 @@ from swarmtai.neat.genome import Genome, fully_connected
 from swarmtai.neat.phenotype import compile_genome, flatten
 from swarmtai.sim import reference
 from swarmtai.sim.params import SimParams
-from swarmtai.tasks import TASKS, get_task
+from swarmtai.tasks import SCALING_TASK, TASKS, get_task
 from swarmtai.tasks.placement import random_poses
 
 
@@ -89,7 +89,7 @@ def bench_sim(
         population: list[Genome] = [
             fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(genomes)
         ]
-        poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
+        poses = random_poses(trials, task.n_robots, params, rng, energy=task.energy)
         row: dict[str, Any] = {"robots": task.n_robots}
         measured = cases(population, params)
         if evolved is not None:
@@ -152,7 +152,7 @@ def load_evolved(path: Path) -> list[Genome]:
         checkpoint = read_checkpoint(path) if is_run_dir(path) else None
         if checkpoint is None:
             raise SwarmtaiError(f"{path} is not a run directory with a finished generation")
-        return [genome_from_dict(g) for g in checkpoint["population"]["genomes"]]
+        return [genome_from_dict(g) for g in checkpoint.population["genomes"]]
     return load_population(path)
 
 
@@ -206,13 +206,15 @@ def bench_scaling(
     steps: int = 500,
     phase_generations: int = 2,
     seed: int = 0,
+    task_name: str = SCALING_TASK,
 ) -> dict[str, Any]:
-    """Throughput against swarm size and population size, and the share of each phase of a
-    paper-size ``sharing-pmcns`` generation (the last of ``phase_generations``).
+    """Throughput against swarm size and population size on task ``task_name``, and the share
+    of each phase of a paper-size generation of the task's ``phase_preset`` (the last of
+    ``phase_generations``).
 
-    Swarm size: 200 worlds (100 genomes x 2 trials) of the sharing task, ``steps`` steps, both
-    populations of :func:`bench_sim` (random; moving, which never stops or dies). Population:
-    G genomes x 10 trials of 5 robots, random genomes.
+    Swarm size: 200 worlds (100 genomes x 2 trials), ``steps`` steps, both populations of
+    :func:`bench_sim` (random; moving, which never stops or dies). Population: G genomes x 10
+    trials of the task's swarm, random genomes.
     """
     import tempfile
     from pathlib import Path
@@ -222,13 +224,21 @@ def bench_scaling(
     from swarmtai.observers import RerunObserver
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
-    out: dict[str, Any] = {"arch": arch, "steps": steps, "robots": [], "populations": []}
+    preset = get_task(task_name).phase_preset
+    out: dict[str, Any] = {
+        "arch": arch,
+        "task": task_name,
+        "steps": steps,
+        "robots": [],
+        "populations": [],
+        "phase_preset": preset,
+    }
     rng = np.random.default_rng(seed)
     for n in robots:
-        task = get_task("sharing", n)
+        task = get_task(task_name, n)
         params = SimParams()
         genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(100)]
-        poses = random_poses(2, n, params, rng, avoid_station=True)
+        poses = random_poses(2, n, params, rng, energy=task.energy)
         row: dict[str, float] = {"robots": n}
         for case, (members, case_params) in cases(genomes, params).items():
             batch = flatten([compile_genome(g) for g in members])
@@ -236,16 +246,16 @@ def bench_scaling(
                 TaichiSimulator(task, case_params, arch=arch), batch, poses, steps
             )
         out["robots"].append(row)
-    task = get_task("sharing")
+    task = get_task(task_name)
     sim = TaichiSimulator(task, SimParams(), arch=arch)
     for size in populations:
         genomes = [fully_connected(task.n_inputs, task.n_outputs, rng) for _ in range(size)]
-        poses = random_poses(10, 5, SimParams(), rng, avoid_station=True)
+        poses = random_poses(10, task.n_robots, SimParams(), rng, energy=task.energy)
         batch = flatten([compile_genome(g) for g in genomes])
         out["populations"].append(
             {"genomes": size, "robot_steps_per_s": _rate(sim, batch, poses, steps)}
         )
-    config = build_config("sharing-pmcns", [], {"run.generations": phase_generations})
+    config = build_config(preset, [], {"run.generations": phase_generations})
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
         run_dir.mkdir()
@@ -270,7 +280,10 @@ def bench_scaling(
 
 def format_scaling(result: dict[str, Any]) -> str:
     """A human-readable table of :func:`bench_scaling`'s result."""
-    lines = [f"bench scaling on {result['arch']} ({result['steps']} steps per trial)", ""]
+    lines = [
+        f"bench scaling, {result['task']}, on {result['arch']} ({result['steps']} steps per trial)",
+        "",
+    ]
     lines.append(f"{'robots/arena':<14}{'random M/s':>12}{'moving M/s':>12}")
     for row in result["robots"]:
         lines.append(
@@ -288,7 +301,8 @@ def format_scaling(result: dict[str, Any]) -> str:
     phases = result["phases"]
     lines += [
         "",
-        f"sharing-pmcns generation (200 x 10 trials): {phases['generation_seconds']:.2f} s",
+        f"{result['phase_preset']} generation (200 x 10 trials): "
+        f"{phases['generation_seconds']:.2f} s",
     ]
     for name, share in phases["share"].items():
         lines.append(f"  {name:<16}{100 * share:>6.1f} %")

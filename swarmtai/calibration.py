@@ -28,8 +28,6 @@ from swarmtai.evolve import seed_rng, trial_poses
 from swarmtai.neat.population import Population
 from swarmtai.tasks import get_task
 
-PRESETS = {"aggregation": "aggregation-fit", "sharing": "sharing-fit"}
-
 
 def random_population(
     task_name: str,
@@ -49,7 +47,7 @@ def random_population(
 
     def seeded(seed: int) -> Config:
         sizes = [f"neat.population={genomes}", f"run.trials={trials}", f"run.seed={seed}"]
-        return build_config(PRESETS[task_name], [*overrides, *sizes])
+        return build_config(get_task(task_name).fit_preset, [*overrides, *sizes])
 
     first = seeded(seeds[0])
     task = get_task(task_name, first.run.robots)
@@ -88,7 +86,7 @@ def format_random_population(result: dict[str, Any]) -> str:
         f"{result['trials']} trials {' '.join(result['overrides'])}".rstrip(),
         f"{'seed':<6}{'best fitness':>14}{'mean fitness':>14}{'with a survivor':>17}",
     ]
-    energy = result["task"] == "sharing"  # without energy every robot survives
+    energy = get_task(result["task"]).energy  # without energy every robot survives
 
     def share(value: float) -> str:
         return f"{100 * value:>16.1f}%" if energy else f"{'-':>17}"

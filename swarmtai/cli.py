@@ -16,9 +16,10 @@ import click
 import numpy as np
 
 from swarmtai.errors import StoppedError, SwarmtaiError
+from swarmtai.reproduce import STUDIES
 from swarmtai.sim.backend import ARCHS
 from swarmtai.sim.layout import MAX_ROBOTS
-from swarmtai.tasks import TASKS
+from swarmtai.tasks import SCALING_TASK, TASKS
 from swarmtai.text import plural
 
 ARCH = click.option(
@@ -119,7 +120,7 @@ def evaluate(
         poses = np.repeat(start[None], trials, axis=0)
     else:
         rng = np.random.default_rng(seed)
-        poses = random_poses(trials, task.n_robots, params, rng, avoid_station=task.sharing)
+        poses = random_poses(trials, task.n_robots, params, rng, energy=task.energy)
     simulator = TaichiSimulator(task, params, arch=arch)
     ev = run_evaluation(task, simulator, [genome], poses, trace=trace_path is not None)
     report: dict[str, Any] = {
@@ -130,7 +131,7 @@ def evaluate(
         "behaviour": {name: [float(v) for v in b[0]] for name, b in ev.behaviours.items()},
         "complexity": genome.complexity,
     }
-    if task.sharing:
+    if task.energy:
         report["survivors"] = [int(s) for s in ev.result.survivors[0]]
     if trace_path is not None:
         _write_trace(trace_path, ev.result.trace)
@@ -142,7 +143,7 @@ def evaluate(
         return
     click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {plural(trials, 'trial')}")
     click.echo("trial fitness: " + " ".join(f"{f:.4f}" for f in report["trial_fitness"]))
-    if task.sharing:
+    if task.energy:
         click.echo("survivors: " + " ".join(str(s) for s in report["survivors"]))
     for name, values in report["behaviour"].items():
         shown = " ".join(f"{v:.3f}" for v in values[:6]) + (" ..." if len(values) > 6 else "")
@@ -218,14 +219,7 @@ def evolve(
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
     from swarmtai.config import build_config
     from swarmtai.resources import check_resources
-    from swarmtai.runs import (
-        RunLock,
-        abandon_new_run,
-        check_out_path,
-        prepare_new_run,
-        run_dir_name,
-        validate_resume,
-    )
+    from swarmtai.runs import check_out_path, new_run, resumed_run, run_dir_name
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
@@ -244,16 +238,12 @@ def evolve(
         ]
         if given:
             raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
-        run_dir = resume_dir
-        validate_resume(run_dir)  # a damaged run is refused before even its lock file changes
-        with RunLock(run_dir):
-            config, checkpoint = validate_resume(run_dir)
-            if checkpoint is not None and checkpoint["generation"] + 1 >= config.run.generations:
-                click.echo(
-                    f"{run_dir} is complete ({plural(config.run.generations, 'generation')})"
-                )
+        with resumed_run(resume_dir) as run:
+            if run.complete:
+                total = plural(run.config.run.generations, "generation")
+                click.echo(f"{resume_dir} is complete ({total})")
                 return
-            _run_evolution(config, run_dir, arch=arch, resume=True, quiet=quiet)
+            _run_evolution(run, arch=arch, quiet=quiet)
     else:
         assert preset is not None
         shortcuts = {
@@ -269,30 +259,20 @@ def evolve(
         from swarmtai.sim import backend
 
         backend.init(arch)  # a backend that cannot start fails before anything is written
-        prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)  # before any lock file
-        created = not run_dir.exists()
-        run_dir.mkdir(parents=True, exist_ok=True)
-        acquired = False
-        try:
-            with RunLock(run_dir):
-                acquired = True  # only a run that holds the lock may clean up after itself
-                prepare_new_run(run_dir, overwrite=overwrite)
-                _run_evolution(config, run_dir, arch=arch, resume=False, quiet=quiet)
-        except BaseException:
-            if acquired:
-                abandon_new_run(run_dir, created=created)
-            raise
+        with new_run(run_dir, config, overwrite=overwrite) as run:
+            _run_evolution(run, arch=arch, quiet=quiet)
 
 
-def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet: bool) -> None:
+def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
     """Run or resume with the observers, turning Ctrl-C into a note on how to continue."""
-    from swarmtai.evolve import evolve as run_evolution
+    from swarmtai.evolve import evolve_run
     from swarmtai.observers import make_observers
     from swarmtai.runs import read_checkpoint
 
+    config, run_dir = run.config, run.run_dir
     observers = make_observers(config, run_dir, progress=not quiet)
     try:
-        summary = run_evolution(config, run_dir, arch=arch, resume=resume, observers=observers)
+        summary = evolve_run(run, arch=arch, observers=observers)
     except KeyboardInterrupt:
         stopped = read_checkpoint(run_dir)
         if stopped is None:
@@ -300,7 +280,7 @@ def _run_evolution(config: Any, run_dir: Path, *, arch: str, resume: bool, quiet
         else:
             click.echo(
                 f"\ninterrupted: {run_dir} holds "
-                f"{plural(stopped['generation'] + 1, 'finished generation')}; continue with: "
+                f"{plural(stopped.next_generation, 'finished generation')}; continue with: "
                 f"swarmtai evolve --resume {run_dir}",
                 err=True,
             )
@@ -396,7 +376,7 @@ def replay(
         trace_copies=REPLAY_TRACE_COPIES,
     )
     poses = random_poses(
-        trials, task.n_robots, params, np.random.default_rng(seed), avoid_station=task.sharing
+        trials, task.n_robots, params, np.random.default_rng(seed), energy=task.energy
     )
     summary = run_replay(genome, task, params, poses, rrd_path, arch=arch, title=title)
     click.echo(
@@ -489,13 +469,10 @@ def sweep(
 @cli.command()
 @click.option(
     "--study",
-    type=click.Choice(["quick", "medium", "paper-size", "paper"]),
+    type=click.Choice(list(STUDIES)),
     default="quick",
     show_default=True,
-    help="quick: NS-simple vs Fit on sharing, 20 seeds, sized for about an hour on 2 cores; "
-    "medium: PMCNS, scalarization and the aggregation contrast at that size; paper-size: the "
-    "central contrasts at full size, 5 seeds; paper: the 13 configurations x 30 seeds at full "
-    "size (docs/reproduction.md).",
+    help="; ".join(f"{s.name}: {s.summary}" for s in STUDIES.values()) + " (docs/reproduction.md).",
 )
 @click.option("--seeds", type=click.IntRange(min=1, max=1000), help="Seeds 0..N-1.")
 @click.option("--presets", "presets_", multiple=True, help="Replace the study's presets.")
@@ -595,9 +572,9 @@ def bench() -> None:
     "--population",
     "population_path",
     type=click.Path(path_type=Path),
-    help="Also measure these genomes (a population file such as "
-    "benchmarks/sharing-evolved.json.gz, or a run directory's latest population), beside as "
-    "many random ones; --genomes is then their number.",
+    help="Also measure these genomes (a population file, such as those in benchmarks/, or a "
+    "run directory's latest population), beside as many random ones; --genomes is then their "
+    "number.",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
@@ -636,14 +613,21 @@ def bench_sim_command(
 
 @bench.command("scaling")
 @click.option("--steps", type=click.IntRange(min=50), default=500, show_default=True)
+@click.option(
+    "--task",
+    "task_name",
+    type=click.Choice(list(TASKS)),
+    default=SCALING_TASK,
+    show_default=True,
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
-def bench_scaling_command(steps: int, as_json: bool, arch: str) -> None:
+def bench_scaling_command(steps: int, task_name: str, as_json: bool, arch: str) -> None:
     """Throughput against swarm size (5, 20, 100 robots) and population size (50-2000), and
-    the share of each phase of a paper-size sharing-pmcns generation."""
+    the share of each phase of a paper-size generation of the task's phase preset."""
     from swarmtai.bench import bench_scaling, format_scaling
 
-    result = bench_scaling(arch=arch, steps=steps)
+    result = bench_scaling(arch=arch, steps=steps, task_name=task_name)
     click.echo(json.dumps(result) if as_json else format_scaling(result))
 
 

@@ -41,14 +41,16 @@ from swarmtai.neat.genome_json import load_genome
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.neat.population import Population
 from swarmtai.runs import (
-    CHECKPOINT_FORMAT,
+    Checkpoint,
+    OpenRun,
     RunWriter,
     best_path,
     discard_after,
+    new_run,
     population_path,
     read_npz,
     read_records,
-    validate_resume,
+    resumed_run,
     write_run_config,
 )
 from swarmtai.search.novelty import Archive
@@ -149,7 +151,7 @@ def stream_poses(
     """``trials`` placements (trials, R, 3) of one stream of a generation, drawn in order from
     ``default_rng([seed, generation, stream])``."""
     rng = seed_rng(config.run.seed, generation, stream)
-    return random_poses(trials, task.n_robots, config.sim, rng, avoid_station=task.sharing)
+    return random_poses(trials, task.n_robots, config.sim, rng, energy=task.energy)
 
 
 def trial_poses(
@@ -223,46 +225,51 @@ def evolve(
     resume: bool = False,
     observers: Sequence[Observer] = (),
 ) -> Summary:
-    """Run (or resume) the evolution described by ``config`` in ``run_dir``."""
+    """Run (or resume) the evolution described by ``config`` in ``run_dir``: the run lifecycle
+    (:func:`swarmtai.runs.new_run`, :func:`swarmtai.runs.resumed_run`) around
+    :func:`evolve_run`. A resume must be given the configuration the run holds."""
+    if not resume:
+        with new_run(run_dir, config) as run:
+            return evolve_run(run, arch=arch, observers=observers)
+    with resumed_run(run_dir) as run:
+        if run.config != config:
+            raise SwarmtaiError(f"{run_dir} holds another configuration than the one given")
+        return evolve_run(run, arch=arch, observers=observers)
+
+
+def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer] = ()) -> Summary:
+    """Run an open run (one this process holds, validated) from its checkpoint, or from the
+    start, to its last generation (module docstring)."""
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
+    config, run_dir, checkpoint = run.config, run.run_dir, run.checkpoint
     seed = config.run.seed
     task = get_task(config.run.task, config.run.robots)
-    checkpoint = None
-    if resume:  # everything is checked before anything is discarded
-        stored, checkpoint = validate_resume(run_dir)
-        if stored != config:
-            raise SwarmtaiError(f"{run_dir} holds another configuration than the one given")
     simulator = TaichiSimulator(task, config.sim, arch=arch)  # a bad --arch fails here
-    if not resume:
+    if checkpoint is None:
         write_config(run_dir, config)
-    start = 0 if checkpoint is None else int(checkpoint["generation"]) + 1
+    start = run.start
     discard_after(run_dir, start - 1)
     s = config.search
-    scorer = Scorer(
-        s.mode, s.k, s.archive_probability, s.pmcns_percentile, s.pmcns_smoothing, s.rho, s.knn
-    )
+    scorer = Scorer.from_config(s)
     if checkpoint is None:
         population = Population(task.n_inputs, task.n_outputs, config.neat, seed_rng(seed, 0))
         scoring_rng = seed_rng(seed, 1)
         best_so_far: float | None = None
         evaluations = 0
-    else:
-        population = Population.from_dict(checkpoint["population"])
+    else:  # every field was checked by runs.validate_resume
+        population = Population.from_dict(checkpoint.population)
         scoring_rng = np.random.default_rng()
-        try:
-            scoring_rng.bit_generator.state = checkpoint["scoring_rng"]
-        except (TypeError, ValueError, KeyError) as exc:
-            raise SwarmtaiError(f"corrupt checkpoint in {run_dir}: bad generator state") from exc
-        scorer.mc = float(checkpoint["mc"])
-        best_so_far = checkpoint["best_so_far"]
-        evaluations = int(checkpoint["evaluations"])
-        if s.mode in NOVELTY_MODES and checkpoint["archive_size"] > 0:
+        scoring_rng.bit_generator.state = checkpoint.scoring_rng
+        best_so_far = checkpoint.best_so_far
+        evaluations = checkpoint.evaluations
+        kept = None
+        if s.mode in NOVELTY_MODES and checkpoint.archive_size > 0:
             stored = read_npz(run_dir / "archive.npz")
-            scorer.archive = Archive(
+            kept = Archive(
                 stored["behaviours"].shape[1], stored["behaviours"], stored["generation"]
             )
-            scorer.archive.truncate(int(checkpoint["archive_size"]))
+        scorer.restore({"mc": checkpoint.mc, "archive_size": checkpoint.archive_size}, kept)
     wants_trajectories = any(o.wants_trajectories for o in observers)
 
     def trajectory(g: int, genome: Genome) -> npt.NDArray[np.float32] | None:
@@ -314,7 +321,7 @@ def evolve(
             "post_fitness": post,
             "best_so_far": best_so_far,
             "mc": scorer.mc if s.mode == "pmcns" else None,
-            "archive_size": len(scorer.archive) if scorer.archive is not None else 0,
+            "archive_size": scorer.state()["archive_size"],
             "species": report.species,
             "best_complexity": int(complexity[best]),
             "min_complexity": int(complexity.min()),
@@ -342,16 +349,14 @@ def evolve(
                 pop_arrays,
                 genomes[best],
                 archive,
-                {
-                    "format": CHECKPOINT_FORMAT,
-                    "generation": g,
-                    "population": population.to_dict(),
-                    "scoring_rng": scoring_rng.bit_generator.state,
-                    "mc": scorer.mc,
-                    "archive_size": record["archive_size"],
-                    "best_so_far": best_so_far,
-                    "evaluations": evaluations,
-                },
+                Checkpoint(
+                    generation=g,
+                    population=population.to_dict(),
+                    scoring_rng=dict(scoring_rng.bit_generator.state),
+                    best_so_far=best_so_far,
+                    evaluations=evaluations,
+                    **scorer.state(),
+                ),
             )
     summary = Summary(run_dir, config.run.generations, best_so_far, record)
     for obs in observers:

@@ -18,6 +18,7 @@ from swarmtai.evolve import GenerationData, RunInfo, Summary
 from swarmtai.palette import ROBOT_COLOURS
 from swarmtai.progress import duration
 from swarmtai.runs import RECORDING
+from swarmtai.tasks import get_task
 
 
 def projection(dimension: int) -> npt.NDArray[np.float64]:
@@ -93,7 +94,7 @@ class RerunObserver:
         rec.log(
             "trajectories/arena", rr.LineStrips2D([walls], colors=[[120, 120, 120]]), static=True
         )
-        if cfg.run.task == "sharing":
+        if get_task(cfg.run.task).energy:  # the station
             rec.log(
                 "trajectories/station",
                 rr.Points2D([[0.0, 0.0]], radii=[cfg.sim.station_radius], colors=[[250, 200, 0]]),

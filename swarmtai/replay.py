@@ -74,7 +74,7 @@ def log_trial(rec, rr, prefix: str, trace: Trace, k: int, task: Task, params: Si
         rr.LineStrips2D([walls], colors=[[90, 90, 90]], radii=0.01),
         static=True,
     )
-    if task.sharing:
+    if task.energy:
         rec.log(
             f"{prefix}/arena/station",
             rr.Points2D([[0.0, 0.0]], radii=params.station_radius, colors=[[250, 200, 0]]),
@@ -178,7 +178,7 @@ def blueprint(rrb, trials: int, task: Task, params: SimParams):
             rrb.TimeSeriesView(origin=f"{p}/outputs", name="Outputs (left, right, stop)"),
             rrb.TimeSeriesView(origin=f"{p}/inputs/robot_0", name="Robot 0 inputs"),
         ]
-        if task.sharing:
+        if task.energy:
             plots.insert(0, rrb.TimeSeriesView(origin=f"{p}/energy", name="Energy"))
             plots.insert(1, rrb.TimeSeriesView(origin=f"{p}/charging", name="Charging"))
         else:

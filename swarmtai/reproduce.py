@@ -48,6 +48,8 @@ class Study:
     presets: tuple[str, ...]
     seeds: int
     overrides: tuple[str, ...] = ()
+    summary: str = ""
+    """One line for ``reproduce --help``."""
 
 
 QUICK_SIZE = (
@@ -66,6 +68,7 @@ STUDIES = {
         "10 trials, 100 post-evaluation trials, 250 aggregation and 400 sharing generations)",
         PAPER_PRESETS,
         30,
+        summary="the 13 configurations x 30 seeds at full size",
     ),
     "quick": Study(
         "quick",
@@ -76,6 +79,7 @@ STUDIES = {
         ("sharing-fit", "sharing-ns"),
         20,
         QUICK_SIZE,
+        summary="NS-simple vs Fit on sharing, 20 seeds, sized for about an hour on 2 cores",
     ),
     "medium": Study(
         "medium",
@@ -92,6 +96,7 @@ STUDIES = {
         ),
         10,
         ("run.generations=200", *QUICK_SIZE[1:]),
+        summary="PMCNS, scalarization and the aggregation contrast at that size",
     ),
     "paper-size": Study(
         "paper-size",
@@ -101,6 +106,7 @@ STUDIES = {
         "2-core CPU)",
         ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"),
         5,
+        summary="the central contrasts at full size, 5 seeds",
     ),
 }
 

@@ -133,7 +133,7 @@ class RunWriter:
         population: dict[str, npt.NDArray[Any]],
         best: Genome,
         archive: tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]] | None,
-        checkpoint: dict[str, Any],
+        checkpoint: Checkpoint,
     ) -> None:
         _fault(generation, "population")
         write_npz(population_path(self.dir, generation), population)
@@ -150,11 +150,50 @@ class RunWriter:
             fh.flush()
         _fault(generation, "checkpoint")
         _fault(generation, "checkpoint-torn", self.dir / CHECKPOINT)
-        write_text_atomic(self.dir / CHECKPOINT, json.dumps(checkpoint) + "\n")
+        write_text_atomic(self.dir / CHECKPOINT, json.dumps(checkpoint.to_dict()) + "\n")
 
 
-def read_checkpoint(run_dir: Path) -> dict[str, Any] | None:
-    """The checkpoint, None if the run never finished a generation; corrupt -> SwarmtaiError."""
+@dataclass(frozen=True)
+class Checkpoint:
+    """What a run needs to go on after ``generation`` (``checkpoint.json``,
+    ``swarmtai-checkpoint/1``): the NEAT population (its ``to_dict``), the scoring generator's
+    state, the scorer's state (the PMCNS criterion ``mc`` and how many archive rows count), the
+    best post-evaluated fitness so far and the evaluations made. Read with
+    :func:`read_checkpoint`; :func:`validate_resume` checks every field."""
+
+    generation: int
+    population: dict[str, Any]
+    scoring_rng: dict[str, Any]
+    mc: float
+    archive_size: int
+    best_so_far: float | None
+    evaluations: int
+
+    @property
+    def next_generation(self) -> int:
+        """The first generation a resume computes."""
+        return self.generation + 1
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of ``checkpoint.json`` (keys in the file's order)."""
+        return {
+            "format": CHECKPOINT_FORMAT,
+            "generation": self.generation,
+            "population": self.population,
+            "scoring_rng": self.scoring_rng,
+            "mc": self.mc,
+            "archive_size": self.archive_size,
+            "best_so_far": self.best_so_far,
+            "evaluations": self.evaluations,
+        }
+
+
+CHECKPOINT_FIELDS = tuple(Checkpoint.__dataclass_fields__)
+
+
+def read_checkpoint(run_dir: Path) -> Checkpoint | None:
+    """The checkpoint, None if the run never finished a generation; corrupt -> SwarmtaiError.
+    Its fields are as stored (JSON types); :func:`validate_resume` checks them."""
     path = run_dir / CHECKPOINT
     if not path.exists():
         return None
@@ -164,18 +203,10 @@ def read_checkpoint(run_dir: Path) -> dict[str, Any] | None:
         raise SwarmtaiError(f"corrupt checkpoint {path}: {type(exc).__name__}") from exc
     if not isinstance(obj, dict) or obj.get("format") != CHECKPOINT_FORMAT:
         raise SwarmtaiError(f"corrupt checkpoint {path}: not a {CHECKPOINT_FORMAT} file")
-    for key in (
-        "generation",
-        "population",
-        "scoring_rng",
-        "mc",
-        "archive_size",
-        "best_so_far",
-        "evaluations",
-    ):
+    for key in CHECKPOINT_FIELDS:
         if key not in obj:
             raise SwarmtaiError(f"corrupt checkpoint {path}: missing '{key}'")
-    return obj
+    return Checkpoint(**{key: obj[key] for key in CHECKPOINT_FIELDS})
 
 
 def read_records(run_dir: Path) -> list[dict[str, Any]]:
@@ -496,6 +527,60 @@ class RunLock:
             self.fd = None
 
 
+@dataclass(frozen=True)
+class OpenRun:
+    """A run directory this process holds (its lock): the configuration it runs and, when it
+    goes on from a finished generation, the checkpoint it goes on from."""
+
+    run_dir: Path
+    config: Any
+    checkpoint: Checkpoint | None
+
+    @property
+    def start(self) -> int:
+        """The first generation to compute."""
+        return 0 if self.checkpoint is None else self.checkpoint.next_generation
+
+    @property
+    def complete(self) -> bool:
+        return self.start >= self.config.run.generations
+
+
+@contextlib.contextmanager
+def new_run(run_dir: Path, config: Any, *, overwrite: bool = False) -> Iterator[OpenRun]:
+    """A fresh run of ``config`` in ``run_dir`` (the run lifecycle, with :func:`resumed_run`):
+    the folder is checked before anything is written (a folder of someone else's files, or a
+    run without ``overwrite``, is refused untouched), then locked, the old run's files removed
+    with ``overwrite``; if the block fails before the run finished generation 0, what it wrote
+    is removed again (:func:`abandon_new_run`), so the same command can simply run again."""
+    prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)  # before any lock file
+    created = not run_dir.exists()
+    run_dir.mkdir(parents=True, exist_ok=True)
+    acquired = False
+    try:
+        with RunLock(run_dir):
+            acquired = True  # only a run that holds the lock may clean up after itself
+            prepare_new_run(run_dir, overwrite=overwrite)
+            yield OpenRun(run_dir, config, None)
+    except BaseException:
+        if acquired:
+            abandon_new_run(run_dir, created=created)
+        raise
+
+
+@contextlib.contextmanager
+def resumed_run(run_dir: Path) -> Iterator[OpenRun]:
+    """The run in ``run_dir`` as it stands, to go on with: validated (:func:`validate_resume`)
+    before its lock file is touched, so a damaged run is refused untouched, then locked. Under
+    the lock it is validated again only if its checkpoint changed meanwhile (another process
+    finished a generation before this one got the lock)."""
+    config, checkpoint = validate_resume(run_dir)
+    with RunLock(run_dir):
+        if read_checkpoint(run_dir) != checkpoint:
+            config, checkpoint = validate_resume(run_dir)
+        yield OpenRun(run_dir, config, checkpoint)
+
+
 @contextlib.contextmanager
 def locked(run_dir: Path) -> Iterator[None]:
     """Hold ``run_dir``'s lock for the block."""
@@ -511,7 +596,7 @@ def _is_number(value: Any) -> bool:
     return (_is_int(value) or isinstance(value, float)) and np.isfinite(float(value))
 
 
-def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
+def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
     """Everything a resume needs, checked before anything is discarded or rewritten: the
     directory is a run, config.toml is the one it started with (hash), the checkpoint's fields
     have their types and ranges, generations.jsonl holds generations 0..g in order, and every
@@ -537,26 +622,27 @@ def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
     if checkpoint is None:
         return config, None
     where = f"corrupt checkpoint {run_dir / CHECKPOINT}"
-    g = checkpoint["generation"]
+    g = checkpoint.generation
     total = config.run.generations
     if not _is_int(g) or not 0 <= g < total:
         raise SwarmtaiError(f"{where}: generation {g!r} is not in 0..{total - 1}")
     for key in ("archive_size", "evaluations"):
-        if not _is_int(checkpoint[key]) or checkpoint[key] < 0:
-            raise SwarmtaiError(f"{where}: {key} {checkpoint[key]!r} is not a count")
-    if not _is_number(checkpoint["mc"]):
-        raise SwarmtaiError(f"{where}: mc {checkpoint['mc']!r} is not a number")
-    if checkpoint["best_so_far"] is not None and not _is_number(checkpoint["best_so_far"]):
-        raise SwarmtaiError(f"{where}: best_so_far {checkpoint['best_so_far']!r} is not a number")
+        value = getattr(checkpoint, key)
+        if not _is_int(value) or value < 0:
+            raise SwarmtaiError(f"{where}: {key} {value!r} is not a count")
+    if not _is_number(checkpoint.mc):
+        raise SwarmtaiError(f"{where}: mc {checkpoint.mc!r} is not a number")
+    if checkpoint.best_so_far is not None and not _is_number(checkpoint.best_so_far):
+        raise SwarmtaiError(f"{where}: best_so_far {checkpoint.best_so_far!r} is not a number")
     try:
         rng = np.random.default_rng()
-        rng.bit_generator.state = checkpoint["scoring_rng"]
+        rng.bit_generator.state = checkpoint.scoring_rng
     except (TypeError, ValueError, KeyError, OverflowError) as exc:
         raise SwarmtaiError(f"{where}: bad generator state") from exc
     from swarmtai.neat.population import Population
 
     try:
-        population = Population.from_dict(checkpoint["population"])
+        population = Population.from_dict(checkpoint.population)
     except (RecursionError, OverflowError, AttributeError) as exc:
         raise SwarmtaiError(f"{where}: bad NEAT state ({type(exc).__name__})") from exc
     if population.generation != g + 1:
@@ -582,9 +668,9 @@ def validate_resume(run_dir: Path) -> tuple[Any, dict[str, Any] | None]:
     for i in range(g + 1):
         read_npz(population_path(run_dir, i))
         load_genome(best_path(run_dir, i))
-    if checkpoint["archive_size"] > 0:
+    if checkpoint.archive_size > 0:
         stored = read_npz(run_dir / ARCHIVE)
         rows = stored.get("behaviours", np.zeros((0, 0))).shape[0]
-        if rows < checkpoint["archive_size"] or "generation" not in stored:
+        if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
     return config, checkpoint

@@ -89,7 +89,7 @@ def status(run_dir: Path, generations: int) -> str:
     checkpoint = read_checkpoint(run_dir)
     if checkpoint is None:
         return "new"
-    return "done" if checkpoint["generation"] + 1 >= generations else "resume"
+    return "done" if checkpoint.next_generation >= generations else "resume"
 
 
 def plan(spec: RunSpec, config: Any) -> str:
@@ -157,24 +157,27 @@ def run_one(
     """Run, resume or skip one run (inside a Ray worker); return its summary row. Each finished
     generation is reported to ``board`` (the sweep's progress), when given."""
     from swarmtai.config import Config
-    from swarmtai.evolve import evolve, write_config
+    from swarmtai.evolve import evolve_run, write_config
     from swarmtai.observers import make_observers
-    from swarmtai.runs import RunLock, is_run_dir, read_records, remove_run_files
+    from swarmtai.runs import OpenRun, new_run, read_records, resumed_run
 
     config = Config.from_dict(config_data)
     path = Path(run_dir)
     started = time.perf_counter()
-    path.mkdir(parents=True, exist_ok=True)
-    with RunLock(path):
-        if state == "new" and is_run_dir(path):
-            remove_run_files(path)  # a run that never finished a generation: only its files
-        elif state == "resume":
+
+    def go(run: OpenRun) -> None:
+        observers = make_observers(config, path, progress=False)
+        if board is not None:
+            observers.append(BoardObserver(board, path.name))
+        evolve_run(run, arch=arch, observers=observers)
+
+    if state == "new":  # overwrite: a run that never finished a generation, only its files
+        with new_run(path, config, overwrite=True) as run:
+            go(run)
+    elif state == "resume":
+        with resumed_run(path) as run:
             write_config(path, config)  # the same configuration, possibly a longer budget
-        if state != "done":
-            observers = make_observers(config, path, progress=False)
-            if board is not None:
-                observers.append(BoardObserver(board, path.name))
-            evolve(config, path, arch=arch, resume=state == "resume", observers=observers)
+            go(OpenRun(path, config, run.checkpoint))
     records = read_records(path)
     return {
         "preset": config.preset,
@@ -311,7 +314,7 @@ def _stored_generations(spec: RunSpec) -> int:
     from swarmtai.runs import read_checkpoint
 
     checkpoint = read_checkpoint(spec.run_dir) if spec.run_dir.is_dir() else None
-    return 0 if checkpoint is None else int(checkpoint["generation"]) + 1
+    return 0 if checkpoint is None else int(checkpoint.next_generation)
 
 
 def _listing(values: Sequence[int], most: int = 6) -> str:

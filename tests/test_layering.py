@@ -10,7 +10,7 @@ import pytest
 
 from swarmtai.sim import layout
 from swarmtai.sim.layout import AGGREGATION, SHARING, InputSlot, WorldSpec, world_spec
-from swarmtai.tasks import get_task
+from swarmtai.tasks import TASKS, get_task
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -30,7 +30,7 @@ def imported_modules(folder: Path) -> set[str]:
     ("folder", "banned"),
     [
         ("swarmtai/sim", ("swarmtai.tasks", "swarmtai.evaluation", "swarmtai.neat.genome")),
-        ("kernels", ("swarmtai.tasks",)),
+        ("swarmtai/kernels", ("swarmtai.tasks",)),
         ("swarmtai/neat", ("swarmtai.sim", "swarmtai.kernels", "swarmtai.tasks", "taichi")),
         ("swarmtai/analysis", ("swarmtai.sim.taichi_sim", "swarmtai.kernels", "taichi")),
     ],
@@ -38,6 +38,83 @@ def imported_modules(folder: Path) -> set[str]:
 def test_no_import_crosses_a_contract(folder: str, banned: tuple[str, ...]) -> None:
     crossing = sorted(m for m in imported_modules(ROOT / folder) if m.startswith(banned))
     assert crossing == []
+
+
+KERNEL_CONTRACT = ("swarmtai.sim.layout", "swarmtai.sim.params", "swarmtai.sim.result")
+"""What the kernels may import from swarmtai besides each other: the simulator's contract."""
+
+
+def test_the_kernels_import_only_each_other_and_the_sim_contract() -> None:
+    imported = imported_modules(ROOT / "swarmtai" / "kernels")
+    ours = {m for m in imported if m == "swarmtai" or m.startswith("swarmtai.")}
+    outside = sorted(
+        m for m in ours if not m.startswith("swarmtai.kernels") and m not in KERNEL_CONTRACT
+    )
+    assert outside == []
+    assert {"swarmtai.sim.layout", "swarmtai.kernels.state"} <= ours  # the scan sees imports
+    assert "swarmtai.sim" not in ours  # `from swarmtai.sim import layout` is spelled out
+
+
+def _string_constants(path: Path) -> list[tuple[int, str]]:
+    """Every string literal of a module that is not a docstring, with its line."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    docstrings = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
+            docstrings.add(id(node.value))
+    return [
+        (node.lineno, node.value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Constant)
+        and isinstance(node.value, str)
+        and id(node) not in docstrings
+    ]
+
+
+TASK_READERS = ("swarmtai/cli.py", "swarmtai/bench.py", "swarmtai/calibration.py")
+TASK_READERS += ("swarmtai/observers.py", "swarmtai/analysis")
+
+
+@pytest.mark.parametrize("where", TASK_READERS)
+def test_the_task_readers_name_no_task(where: str) -> None:
+    """They read the registered tasks (names, labels, presets, report settings) from
+    swarmtai.tasks.TASKS: adding a task touches its module, its registration and its tests."""
+    import re
+
+    names = re.compile(r"\b(" + "|".join(map(re.escape, TASKS)) + r")\b")
+    target = ROOT / where
+    paths = sorted(target.rglob("*.py")) if target.is_dir() else [target]
+    literal = [
+        f"{path.relative_to(ROOT)}:{line}: {text[:60]!r}"
+        for path in paths
+        for line, text in _string_constants(path)
+        if names.search(text)
+    ]
+    assert literal == []
+
+
+def test_the_scan_for_task_names_finds_one() -> None:
+    """The scan above can fail: a module that names a task in code (not a docstring) is found."""
+    import re
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "m.py"
+        path.write_text('"""sharing in a docstring is fine."""\nPRESET = "sharing-fit"\n')
+        found = [text for _, text in _string_constants(path) if re.search(r"\bsharing\b", text)]
+    assert found == ["sharing-fit"]
+
+
+def test_every_task_registers_what_the_readers_need() -> None:
+    for name, task in TASKS.items():
+        assert get_task(name).name == name
+        assert task.label
+        assert task.fit_preset.startswith(name)
+        assert task.phase_preset.startswith(name)
+        assert set(task.som_behaviours) <= set(get_task(name).behaviour_names)
+        assert list(task.run_levels) == sorted(task.run_levels)
+        if task.exploration is not None:
+            assert task.exploration[0] in get_task(name).behaviour_names
 
 
 def test_the_tasks_hold_the_paper_input_layouts() -> None:
@@ -78,6 +155,7 @@ def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) ->
         "trace",
         "phase",
         "grid",
+        "swarm",
         "t0",
         "t1",
         "n_worlds",

@@ -106,8 +106,8 @@ def load_runs(folder: str | Path, *, task: str | None = None, unfinished: bool =
         found = tasks_under(root)
         if len(found) > 1:
             raise SwarmtaiError(
-                f"{root} holds runs of several tasks ({', '.join(found)}); "
-                "pass task='aggregation' or task='sharing'"
+                f"{root} holds runs of several tasks ({', '.join(found)}); pass "
+                + " or ".join(f"task={name!r}" for name in found)
             )
     elif not root.is_dir():
         raise SwarmtaiError(f"{root} is not a folder of runs")

@@ -10,7 +10,8 @@ Writes, per task found under RUNS_DIR (finished runs only; unfinished ones are l
 - ``TASK-som-BC-METHOD.png`` and ``TASK-som-BC.csv`` -- one Kohonen map per behaviour (b_cm for
   aggregation, Fig. 3; b_extra as in Fig. 9 and 12, and b_simple, for sharing) trained on every
   method's behaviours, each method's share of individuals per neuron on one shading scale;
-- ``sharing-exploration-METHOD.png`` -- the explored b_simple space (Fig. 8, 10);
+- ``TASK-exploration-METHOD.png`` -- the explored space of the task's ``exploration``
+  behaviour (sharing: b_simple, Fig. 8, 10);
 - ``TASK-highest.csv``, ``TASK-runs.csv`` (every run: seed, highest fitness, first generation at
   each level), ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``,
   ``TASK-complexity-tests.csv``;
@@ -46,11 +47,8 @@ from swarmtai.analysis.paper import paper_levels
 from swarmtai.analysis.som import pooled_behaviours, train_map
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
+from swarmtai.tasks import TASKS
 from swarmtai.text import plural
-
-SOM_BEHAVIOURS = {"aggregation": ("cm",), "sharing": ("extra", "simple")}
-"""The behaviours each task's Kohonen maps are trained on: b_cm (Fig. 3), b_extra (Fig. 9, 12),
-and b_simple for comparison."""
 
 
 def _csv(rows: list[list[Any]]) -> str:
@@ -190,14 +188,15 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
     return tables
 
 
-RUN_LEVELS = {"sharing": (0.2, 0.4, 0.6, 0.8), "aggregation": (0.6, 0.7, 0.8, 0.85)}
-"""Fitness levels of the per-run table (sharing: Table 3's 0.2-0.8; aggregation: Table 2's)."""
+DEFAULT_LEVELS = (0.2, 0.4, 0.6, 0.8)
+"""Fitness levels of the per-run table for a task that names none (each task's ``run_levels``:
+Table 2's and Table 3's)."""
 
 
 def run_rows(runs: RunSet, task: str) -> list[list[Any]]:
     """One row per run: method, seed, folder, highest post-evaluated fitness, and the first
     generation whose best fitness in evolution reaches each level (blank: never)."""
-    levels = RUN_LEVELS.get(task, (0.2, 0.4, 0.6, 0.8))
+    levels = TASKS[task].run_levels if task in TASKS else DEFAULT_LEVELS
     rows: list[list[Any]] = [
         [
             "method",
@@ -351,7 +350,7 @@ def write_report(
                 f"p < {TEST_FLOOR:g} ({n_runs} runs).",
                 "",
             ]
-        for name in SOM_BEHAVIOURS[task]:
+        for name in TASKS[task].som_behaviours if task in TASKS else ():
             samples = {m: pooled_behaviours(rs, name) for m, rs in groups.items()}
             som = train_map(samples, som_shape)
             shares = {m: som.shares(samples[m]) for m in groups}
@@ -373,17 +372,19 @@ def write_report(
                     "paper's Fig. 3, 9 and 12): the darker a cell, the more of the method's "
                     "search went there; every method's map shares one scale.",
                 )
-        if task == "sharing":
-            histograms = {m: exploration_histogram(rs, "simple") for m, rs in groups.items()}
+        explored = TASKS[task].exploration if task in TASKS else None
+        if explored is not None:
+            name, across, up = explored
+            histograms = {m: exploration_histogram(rs, name) for m, rs in groups.items()}
             peak = max(float(h[0].max()) for h in histograms.values())
             for method, (counts, xe, ye) in histograms.items():
-                figures[f"sharing-exploration-{method}.png"] = (
+                figures[f"{task}-exploration-{method}.png"] = (
                     plots.exploration_map(
-                        counts, xe, ye, f"Explored b_simple: {method}", peak=peak
+                        counts, xe, ye, f"Explored b_{name}: {method}", across, up, peak=peak
                     ),
-                    f"Where {method}'s evaluated individuals fall in b_simple (survivors / N "
-                    "across, mean energy / Emax up; paper Fig. 8 and 10), log-scaled counts "
-                    "on one scale for every method: a wider grey area is a wider exploration.",
+                    f"Where {method}'s evaluated individuals fall in b_{name} ({across} across, "
+                    f"{up} up; paper Fig. 8 and 10), log-scaled counts on one scale for every "
+                    "method: a wider grey area is a wider exploration.",
                 )
         for filename, (fig, caption) in figures.items():
             _save(fig, out / filename)

@@ -9,9 +9,9 @@ from collections import namedtuple
 
 import taichi as ti
 
+import swarmtai.sim.layout as layout
 from swarmtai.kernels.rings import ring_of
 from swarmtai.kernels.state import element, variable
-from swarmtai.sim import layout
 from swarmtai.sim.layout import SECTORS
 from swarmtai.sim.params import KERNEL_PARAMS
 
@@ -46,6 +46,7 @@ SCALARS = (
     "charging_input",
     "energy_order",
     "revive",
+    "every_step",
 )
 """The slots of the kernel's integer vector ``ints``, by name."""
 
@@ -55,6 +56,7 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         *SCALARS,
         "n_robots",
         "grid",
+        "swarm",
         "half",
         "rad",
         "wheel_base",
@@ -81,17 +83,18 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "wall_slide",
         "robot_slide",
         "cell_size",
+        "partial_stride",
         "obs_ring",
         "rob_ring",
         "sta_ring",
     ),
 )
-"""A launch's constants: the integer scalars, the robots per world and the compile-time
-``grid`` flag, then the parameters and what follows from them (float32 for the physics,
+"""A launch's constants: the integer scalars, the robots per world, the compile-time ``grid``
+flag and ``swarm`` size, then the parameters and what follows from them (float32 for the physics,
 float64 for the energy), and the three rings (:class:`~swarmtai.kernels.rings.Ring`)."""
 
 
-def kernel_constants(params, ints, n_robots, grid):
+def kernel_constants(params, ints, n_robots, grid, swarm):
     """The :data:`Consts` of a launch, computed once in the kernel's prologue (each a variable
     of the kernel, not recomputed at every use; called at compile time with the kernel's
     ``params`` and ``ints`` arrays). Each value is computed as the docstrings of the step's
@@ -115,6 +118,7 @@ def kernel_constants(params, ints, n_robots, grid):
     derived = {
         "n_robots": n_robots,
         "grid": grid,
+        "swarm": swarm,
         "half": half,
         "rad": rad,
         "wheel_base": f("wheel_base"),
@@ -144,11 +148,12 @@ def kernel_constants(params, ints, n_robots, grid):
         "wall_slide": f("wall_slide"),
         "robot_slide": f("robot_slide"),
         "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
+        "partial_stride": values["node_stride"] // 2 * values["lanes"],
         "obs_ring": ring_of(0, n_obs, rad),
         "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
         "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),
     }
     for name, value in derived.items():
-        if name not in ("grid", "n_robots", "obs_ring", "rob_ring", "sta_ring"):
+        if name not in ("grid", "swarm", "n_robots", "obs_ring", "rob_ring", "sta_ring"):
             derived[name] = variable(value)
     return Consts(**values, **derived)

@@ -4,9 +4,9 @@ death and revival, in float64.
 
 import taichi as ti
 
-from swarmtai.kernels.constants import CHARGE_FIRST
+from swarmtai.kernels.constants import CHARGE_FIRST, NEAREST
 from swarmtai.kernels.network import freeze
-from swarmtai.kernels.state import ALIVE
+from swarmtai.kernels.state import ALIVE, W_OWNER
 
 f64, i32 = ti.f64, ti.i32
 
@@ -48,3 +48,21 @@ def update_energy(
             elif S.death[r] >= 0:
                 S.death[r] = ALIVE
             S.energy[r] = e_new
+
+
+@ti.func
+def settled(C: ti.template(), S: ti.template()) -> i32:
+    """1 if nothing can change any more in this world (with the energy model): every robot is
+    dead, the station holds none, and none can be selected again (``revive`` off, the ``still``
+    rule, which selects only the living, or no robot within the charging distance). From then
+    on a step moves nothing (the dead propose to stay), charges nothing and adds 0 to every
+    statistic, so the remaining steps are known without running them
+    (:func:`~swarmtai.kernels.record.record_settled`)."""
+    quiet = 1 if ti.cast(S.world[W_OWNER], i32) < 0 else 0
+    for r in range(C.n_robots):
+        if S.death[r] < 0:
+            quiet = 0
+        elif C.revive != 0 and C.charge_select == NEAREST:
+            if S.x[r] * S.x[r] + S.y[r] * S.y[r] <= C.charge_distance_sq:
+                quiet = 0
+    return quiet

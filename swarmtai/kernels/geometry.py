@@ -15,7 +15,8 @@ ATAN_COEFFS = (0.9998663, -0.3303048, 0.1801592, -0.08515627, 0.02084507)
 """atan(z) ~ z (c0 + c1 z^2 + ... + c4 z^8) on [0, 1]: a near-minimax fit (Lawson's iteration
 on Chebyshev nodes), off by at most 1.2e-5 rad in float32."""
 ATAN_ERROR = 2.0e-5
-"""Radians: the most :func:`atan2_near` may be off ``atan2`` (checked by tests/test_windows.py)."""
+"""Radians: the most :func:`atan2_near` may be off ``atan2`` (checked by
+tests/kernels/test_windows.py)."""
 
 
 @ti.func

@@ -22,7 +22,6 @@ import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
 from swarmtai.kernels.constants import SCALARS, STOP, kernel_constants
-from swarmtai.kernels.network import SWARM_LANES
 from swarmtai.kernels.state import LOCAL_ROBOTS, array_state
 from swarmtai.kernels.world import control, finish_step, run_world, start
 
@@ -40,14 +39,15 @@ very unequal cost; with 64 items per world (one does the work) a task holds 8-16
 to 1 and the results stay the same (every test passes) but a post-evaluation's 100 worlds run on
 one core (docs/performance.md, "Small batches")."""
 
-CONTROL = ("energy", "trace", "phase", "grid", "t0", "t1", "n_worlds", "n_robots")
-"""The kernel's first arguments: the compile-time variant (energy model, trace, phase, grid),
-the steps and the batch's size."""
+CONTROL = ("energy", "trace", "phase", "grid", "swarm", "t0", "t1", "n_worlds", "n_robots")
+"""The kernel's first arguments: the compile-time variant (energy model, trace, phase, grid,
+and ``swarm``: the robots whose networks the WORLD layout evaluates side by side, the swarm's
+size, 0 in the other layouts), the steps and the batch's size."""
 Arrays = namedtuple(
     "Arrays",
-    "ints params rays init_pose eval_start order bias steep act conn_start conn_code conn_w"
-    " feedforward pose robot_energy death values scratch world grid_start grid_fill grid_items"
-    " grid_cell samples stats tr_pose tr_energy tr_in tr_out tr_charge",
+    "ints params rays init_pose eval_start order bias steep act moving conn_start conn_split"
+    " conn_code conn_w pose robot_energy death values partial scratch world grid_start grid_fill"
+    " grid_items grid_cell samples stats tr_pose tr_energy tr_in tr_out tr_charge",
 )
 """The kernel's array arguments, in signature order, as the step's functions see them (``A``)."""
 ARGUMENTS = (*CONTROL, *Arrays._fields)
@@ -62,6 +62,7 @@ def run_step(
     trace: ti.template(),
     phase: ti.template(),
     grid: ti.template(),
+    swarm: ti.template(),
     t0: i32,
     t1: i32,
     n_worlds: i32,
@@ -75,14 +76,16 @@ def run_step(
     bias: ND(dtype=f32, ndim=1),
     steep: ND(dtype=f32, ndim=1),
     act: ND(dtype=i32, ndim=1),
+    moving: ND(dtype=i32, ndim=1),
     conn_start: ND(dtype=i32, ndim=1),
+    conn_split: ND(dtype=i32, ndim=1),
     conn_code: ND(dtype=i32, ndim=1),
     conn_w: ND(dtype=f32, ndim=1),
-    feedforward: ND(dtype=i32, ndim=1),
     pose: ND(dtype=f32, ndim=3),
     robot_energy: ND(dtype=f64, ndim=2),
     death: ND(dtype=i32, ndim=2),
     values: ND(dtype=f32, ndim=1),
+    partial: ND(dtype=f32, ndim=1),
     scratch: ND(dtype=f32, ndim=3),
     world: ND(dtype=f64, ndim=2),
     grid_start: ND(dtype=i32, ndim=2),
@@ -112,14 +115,16 @@ def run_step(
             bias=bias,
             steep=steep,
             act=act,
+            moving=moving,
             conn_start=conn_start,
+            conn_split=conn_split,
             conn_code=conn_code,
             conn_w=conn_w,
-            feedforward=feedforward,
             pose=pose,
             robot_energy=robot_energy,
             death=death,
             values=values,
+            partial=partial,
             scratch=scratch,
             world=world,
             grid_start=grid_start,
@@ -135,7 +140,7 @@ def run_step(
             tr_charge=tr_charge,
         )
     )
-    C = ti.static(kernel_constants(params, ints, n_robots, grid))
+    C = ti.static(kernel_constants(params, ints, n_robots, grid, swarm))
     if ti.static(phase in (WORLD, WORLD_ARRAYS)):
         for i in range(n_worlds * WORLD_SPREAD):  # world w is item w * WORLD_SPREAD
             if i % WORLD_SPREAD == 0:
@@ -166,7 +171,6 @@ __all__ = [
     "SCALARS",
     "SETTLE",
     "START",
-    "SWARM_LANES",
     "THINK",
     "WORLD",
     "WORLD_ARRAYS",

@@ -8,10 +8,10 @@ decided.
 
 import taichi as ti
 
+import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
 from swarmtai.kernels.network import robot_values
-from swarmtai.sim import layout
 from swarmtai.sim.layout import STOP_THRESHOLD
 
 f32, i32 = ti.f32, ti.i32

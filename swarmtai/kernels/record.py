@@ -73,3 +73,31 @@ def record(
                 A.tr_pose[w, t + 1, r, k] = S[k][r]
             A.tr_energy[w, t + 1, r] = S.energy[r]
             A.tr_charge[w, t, r] = ti.cast(1 if charged == r else 0, ti.i8)
+
+
+@ti.func
+def record_settled(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    t: i32,
+    t1: i32,
+    trace: ti.template(),
+):
+    """Record steps ``t + 1 .. t1 - 1`` of a world that :func:`~swarmtai.kernels.energy.settled`
+    after step ``t``, as :func:`record` would: the same positions at every sample, and with
+    ``trace`` the same poses and energies (0) and no charge; the statistics add nothing, and
+    the inputs and outputs of the dead stay unwritten (NaN)."""
+    for s in range(t + 1, t1):
+        if (s + 1) % C.sample_every == 0:
+            i_s = (s + 1) // C.sample_every - 1
+            for r in range(C.n_robots):
+                A.samples[w, i_s, r, 0] = S.x[r]
+                A.samples[w, i_s, r, 1] = S.y[r]
+        if ti.static(trace):
+            for r in range(C.n_robots):
+                for k in ti.static(range(POSE)):
+                    A.tr_pose[w, s + 1, r, k] = S[k][r]
+                A.tr_energy[w, s + 1, r] = S.energy[r]
+                A.tr_charge[w, s, r] = ti.cast(0, ti.i8)

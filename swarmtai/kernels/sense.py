@@ -5,13 +5,13 @@ input holds its last reading (:func:`~swarmtai.kernels.network.set_input` writes
 
 import taichi as ti
 
+import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import INPUT_SELECTED
 from swarmtai.kernels.geometry import ray_walls
 from swarmtai.kernels.grid import cell_robot, cell_robots, neighbour_cells
 from swarmtai.kernels.network import robot_values, set_input
 from swarmtai.kernels.rings import cast_ring
 from swarmtai.kernels.state import W_CHARGED, W_OWNER
-from swarmtai.sim import layout
 from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
 from swarmtai.sim.layout import OBSTACLE as OBS
 

@@ -22,11 +22,18 @@ import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
 from swarmtai.kernels.constants import STOP
-from swarmtai.kernels.energy import update_energy
+from swarmtai.kernels.energy import settled, update_energy
 from swarmtai.kernels.grid import build_grid
 from swarmtai.kernels.motion import act, apply_moves
-from swarmtai.kernels.network import evaluate, evaluate_swarm, repeat, robot_values, thinks
-from swarmtai.kernels.record import record
+from swarmtai.kernels.network import (
+    evaluate,
+    evaluate_held,
+    evaluate_swarm,
+    evaluate_swarm_held,
+    robot_partials,
+    robot_values,
+)
+from swarmtai.kernels.record import record, record_settled
 from swarmtai.kernels.sense import is_sensor_step, perceive
 from swarmtai.kernels.state import (
     ALIVE,
@@ -89,10 +96,11 @@ def control(
     perceive(A, C, S, w, r, sensing, energy)
     if S.death[r] < 0:
         me = robot_values(C, w, r)
-        if thinks(A, g, sensing):
-            evaluate(A, C, g, me, t % 2)
+        mp = robot_partials(C, w, r)
+        if sensing or C.every_step:
+            evaluate(A, C, g, me, mp, t % 2)
         else:
-            repeat(A, C, g, me, t % 2, 1)
+            evaluate_held(A, C, g, me, mp, t % 2)
     act(A, C, S, w, r, t, trace)
 
 
@@ -114,10 +122,10 @@ def control_swarm(
     g = w // C.n_trials
     for r in range(C.n_robots):
         perceive(A, C, S, w, r, sensing, energy)
-    if thinks(A, g, sensing):
+    if sensing or C.every_step:
         evaluate_swarm(A, C, S, g, w, t % 2)
     else:
-        repeat(A, C, g, robot_values(C, w, 0), t % 2, C.lanes)
+        evaluate_swarm_held(A, C, S, g, w, t % 2)
     for r in range(C.n_robots):
         act(A, C, S, w, r, t, trace)
 
@@ -177,5 +185,9 @@ def run_world(
         else:
             slide(A, C, S, w)
         finish_step(A, C, S, w, t, energy, trace)
+        if ti.static(energy):
+            if settled(C, S):  # every robot dead for good: the rest is known (exact)
+                record_settled(A, C, S, w, t, t1, trace)
+                break
     if ti.static(local):
         copy_state(ti.static(array_state(A, w)), S, C.n_robots)

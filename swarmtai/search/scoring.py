@@ -12,11 +12,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from swarmtai.search.novelty import Archive, novelty
+
+if TYPE_CHECKING:
+    from swarmtai.config import SearchSection
 
 MODES = ("fitness", "random", "novelty", "pmcns", "scalarization")
 NOVELTY_MODES = ("novelty", "pmcns", "scalarization")
@@ -67,6 +71,35 @@ class Scorer:
     knn: str = "auto"
     archive: Archive | None = None
     mc: float = 0.0
+
+    @classmethod
+    def from_config(cls, search: SearchSection) -> Scorer:
+        """The scorer of a run's ``[search]`` section (a fresh archive, mc = 0)."""
+        return cls(
+            mode=search.mode,
+            k=search.k,
+            archive_probability=search.archive_probability,
+            percentile=search.pmcns_percentile,
+            smoothing=search.pmcns_smoothing,
+            rho=search.rho,
+            knn=search.knn,
+        )
+
+    def state(self) -> dict[str, Any]:
+        """What a checkpoint keeps of the scorer: the PMCNS criterion and how many archive rows
+        count (the rows themselves are the run's ``archive.npz``)."""
+        return {"mc": self.mc, "archive_size": len(self.archive) if self.archive else 0}
+
+    def restore(self, state: dict[str, Any], archive: Archive | None) -> None:
+        """Take up a checkpoint's :meth:`state`: its criterion, and the first ``archive_size``
+        rows of ``archive`` (the stored archive may hold rows of later, discarded generations;
+        None or ``archive_size`` 0: no archive yet)."""
+        self.mc = float(state["mc"])
+        size = int(state["archive_size"])
+        self.archive = None
+        if archive is not None and size > 0 and self.mode in NOVELTY_MODES:
+            archive.truncate(size)
+            self.archive = archive
 
     def score(
         self,

@@ -263,8 +263,8 @@ class _World:
         return -1
 
     def _slide(self, proposed: list[tuple[float, float, float]]) -> None:
-        """Step 5 with ``collision = slide`` (see the kernel's ``_slide``): robots in index
-        order; a blocked move slides along the wall (x wall_slide) or loses its component
+        """Step 5 with ``collision = slide`` (see :func:`swarmtai.kernels.collide.slide`): robots in
+        index order; a blocked move slides along the wall (x wall_slide) or loses its component
         towards the robot in the way (x robot_slide); a slide that still overlaps is dropped."""
         p = self.p
         limit = p.arena_half - p.robot_radius
@@ -293,18 +293,19 @@ class _World:
             self.x[r], self.y[r] = qx, qy
 
     def station(self, old_x: npt.NDArray, old_y: npt.NDArray) -> None:
-        """Step 7 (§4.1, the original's ``StaticPointOfCharge``; see the kernel's ``_station``):
-        release the held robot if it left the charging distance or drifted more than the
-        tolerance from where it was selected (or, without ``revive``, died); a free station
-        selects the nearest robot in range (``nearest``) or the lowest-index living robot in
-        range that moved less than the tolerance in this step and was not just released
-        (``still``); the held robot is charged once its permanence exceeds the delay."""
+        """Step 7 (§4.1, the original's ``StaticPointOfCharge``; see
+        :func:`swarmtai.kernels.station.update_station`): release the held robot if it left the
+        charging distance or drifted more than the tolerance from where it was selected (or, without
+        ``revive``, died); a free station selects the nearest robot in range (``nearest``) or the
+        lowest-index living robot in range that moved less than the tolerance in this step and was
+        not just released (``still``); the held robot is charged once its permanence exceeds the
+        delay."""
         p = self.p
-        tol_sq, station_sq = p.charge_tolerance**2, p.charge_distance**2
+        tol_sq, charge_distance_sq = p.charge_tolerance**2, p.charge_distance**2
         released = -1
         if self.owner >= 0:
             o = self.owner
-            in_zone = self.x[o] ** 2 + self.y[o] ** 2 <= station_sq
+            in_zone = self.x[o] ** 2 + self.y[o] ** 2 <= charge_distance_sq
             still = (self.x[o] - self.anchor[0]) ** 2 + (self.y[o] - self.anchor[1]) ** 2 <= tol_sq
             dead = not p.revive and not self.alive[o]
             if not (in_zone and still) or dead:
@@ -314,11 +315,20 @@ class _World:
             for r in range(self.n):
                 d_sq = self.x[r] ** 2 + self.y[r] ** 2
                 if p.charge_select == "nearest":
-                    if (p.revive or self.alive[r]) and d_sq <= station_sq and d_sq < nearest:
+                    if (
+                        (p.revive or self.alive[r])
+                        and d_sq <= charge_distance_sq
+                        and d_sq < nearest
+                    ):
                         self.owner, nearest = r, d_sq
                     continue
                 moved_sq = (self.x[r] - old_x[r]) ** 2 + (self.y[r] - old_y[r]) ** 2
-                if self.alive[r] and r != released and moved_sq < tol_sq and d_sq <= station_sq:
+                if (
+                    self.alive[r]
+                    and r != released
+                    and moved_sq < tol_sq
+                    and d_sq <= charge_distance_sq
+                ):
                     self.owner = r
                     break
             if self.owner >= 0:
@@ -331,10 +341,10 @@ class _World:
                 self.permanence += 1
 
     def energy_step(self, t: int, wheels: npt.NDArray) -> None:
-        """Step 8 (§4.1; see the kernel's ``_energy``): the charged robot gains, the living
-        drain (``charge-first``: the capped charge, then the drain of a robot above 0;
-        ``together``: min(E_max, E - drain + charge)); a robot at 0 dies at step t + 1, a dead
-        one lifted above 0 lives again."""
+        """Step 8 (§4.1; see :func:`swarmtai.kernels.energy.update_energy`): the charged robot
+        gains, the living drain (``charge-first``: the capped charge, then the drain of a robot
+        above 0; ``together``: min(E_max, E - drain + charge)); a robot at 0 dies at step t + 1, a
+        dead one lifted above 0 lives again."""
         p = self.p
         for r in range(self.n):
             gain = self.charged == r

@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
-from swarmtai.sim import backend, layout
+from swarmtai.sim import backend, held, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
 from swarmtai.sim.params import KERNEL_PARAMS, SimParams, choice_codes
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
@@ -37,15 +37,6 @@ def ray_table(p: SimParams) -> npt.NDArray[np.float32]:
         [layout.ray_angles(n) for n in (p.obstacle_rays, p.robot_rays, p.station_rays)]
     )
     return np.ascontiguousarray(np.stack([np.cos(angles), np.sin(angles)], -1), np.float32)
-
-
-def feedforward(batch: PhenotypeBatch) -> npt.NDArray[np.int32]:
-    """(G,) 1 for each genome without a recurrent link: between two sensor updates its held
-    inputs give every node the value of the previous step, which the kernel then copies."""
-    links = np.concatenate([[0], np.cumsum(batch.conn_recurrent, dtype=np.int64)])
-    first = batch.conn_start[batch.eval_start[:-1]]
-    last = batch.conn_start[batch.eval_start[1:]]
-    return np.ascontiguousarray(links[last] - links[first] == 0, np.int32)
 
 
 GRID_FROM = 16
@@ -84,6 +75,7 @@ class _Buffers:
         self.energy = make((worlds, robots), np.float64)
         self.death = make((worlds, robots), np.int32)
         self.values = make((worlds * 2 * nodes * lanes,), np.float32)
+        self.partial = make((worlds * nodes * lanes,), np.float32)
         self.scratch = make((worlds, robots, N_SCRATCH), np.float32)
         self.world = make((worlds, N_WORLD), np.float64)
         self.grid_start = make((worlds, cells + 1), np.int32)
@@ -100,6 +92,7 @@ class _Buffers:
             "robot_energy": self.energy,
             "death": self.death,
             "values": self.values,
+            "partial": self.partial,
             "scratch": self.scratch,
             "world": self.world,
             "grid_start": self.grid_start,
@@ -161,12 +154,15 @@ class TaichiSimulator:
         layout: str = "auto",
         device_arrays: bool | None = None,
         launch_steps: int | None = None,
+        held_steps: bool = True,
     ) -> None:
         """``grid`` forces the neighbour grid's cells per side (1: all pairs; by default
         :func:`grid_size` chooses); ``layout`` is ``world``, ``robot`` or ``auto`` (world on the
         CPU, robot on a GPU); ``device_arrays`` keeps the state in Taichi ndarrays (default: on
         a GPU); ``launch_steps`` cuts the world layout's one launch into launches of that many
-        steps (the state waits in the arrays between them; the results are the same)."""
+        steps (the state waits in the arrays between them; the results are the same);
+        ``held_steps=False`` computes every network on every step instead of only what moves
+        between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same)."""
         backend.init(arch)
         from swarmtai.kernels import launch  # imported after ti.init, on first use
 
@@ -185,6 +181,7 @@ class TaichiSimulator:
         if launch_steps is not None and launch_steps < 1:
             raise ValueError(f"launch_steps must be at least 1, not {launch_steps}")
         self._launch_steps = launch_steps
+        self._every_step = int(not held_steps)
         self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
@@ -234,8 +231,10 @@ class TaichiSimulator:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
         k = self._step
         local = n_r <= k.LOCAL_ROBOTS  # a thread keeps the swarm's state in its own variables
-        lanes = k.SWARM_LANES if local else n_r  # robots side by side in the node values
+        lanes = n_r  # robots side by side in the node values
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n, lanes)
+        links = held.held_links(batch)  # which links change between sensor updates
+        code = 2 * batch.conn_src + batch.conn_recurrent
         inputs: dict[str, Any] = {
             "params": self._params,
             "rays": self._rays,
@@ -245,10 +244,11 @@ class TaichiSimulator:
             "bias": batch.bias,
             "steep": batch.steepness,
             "act": batch.activation,
+            "moving": links.moving,
             "conn_start": batch.conn_start,
-            "conn_code": (2 * batch.conn_src + batch.conn_recurrent).astype(np.int32),
-            "conn_w": batch.conn_weight,
-            "feedforward": feedforward(batch),
+            "conn_split": links.conn_split,
+            "conn_code": np.ascontiguousarray(code[links.link_order], np.int32),
+            "conn_w": np.ascontiguousarray(batch.conn_weight[links.link_order]),
         }
         if self.device:
             inputs = {name: _to_device(x) for name, x in inputs.items()}
@@ -267,6 +267,7 @@ class TaichiSimulator:
             **choice_codes(p),  # collision, charge_select, charging_input, energy_order
             "charge_delay": p.charge_delay,
             "revive": int(p.revive),
+            "every_step": self._every_step,
         }
         ints = np.array([scalars[name] for name in k.SCALARS], np.int32)
         arrays = {
@@ -287,6 +288,7 @@ class TaichiSimulator:
                 trace=trace,
                 phase=phase,
                 grid=grid_n > 1,
+                swarm=n_r if phase == k.WORLD else 0,  # compiled once per swarm size
                 t0=t0,
                 t1=t1,
                 n_worlds=n_w,

@@ -21,6 +21,11 @@ TASKS: dict[str, type[Aggregation] | type[Sharing]] = {
 }
 
 
+SCALING_TASK = "sharing"
+"""The task ``bench scaling`` measures unless told otherwise: the heavier world (the energy
+model and the station's ring)."""
+
+
 def get_task(name: str, robots: int | None = None) -> Task:
     """The task called ``name``, with ``robots`` robots per arena (default: the paper's 7 for
     aggregation, 5 for sharing); unknown names and sizes below 2 are user errors."""
@@ -42,4 +47,13 @@ def check_genome(task: Task, genome: Genome, where: object) -> None:
         )
 
 
-__all__ = ["TASKS", "Aggregation", "Sharing", "Task", "check_genome", "get_task", "harmonic_mean"]
+__all__ = [
+    "SCALING_TASK",
+    "TASKS",
+    "Aggregation",
+    "Sharing",
+    "Task",
+    "check_genome",
+    "get_task",
+    "harmonic_mean",
+]

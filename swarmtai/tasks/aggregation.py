@@ -7,6 +7,7 @@ b_cmcl (Eq. 5), computed from the positions the simulator samples every 5 s.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -47,6 +48,13 @@ class Aggregation(SpecTask):
 
     n_robots: int = AGGREGATION.robots
     behaviour_names: tuple[str, ...] = ("cm", "cl", "cmcl")
+
+    label: ClassVar[str] = "aggregation"
+    fit_preset: ClassVar[str] = "aggregation-fit"
+    phase_preset: ClassVar[str] = "aggregation-ns-cmcl"
+    som_behaviours: ClassVar[tuple[str, ...]] = ("cm",)  # Fig. 3
+    run_levels: ClassVar[tuple[float, ...]] = (0.6, 0.7, 0.8, 0.85)  # Table 2
+    exploration: ClassVar[tuple[str, str, str] | None] = None
 
     @property
     def spec(self) -> WorldSpec:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Protocol
+from typing import ClassVar, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -41,8 +41,24 @@ class Task(Protocol):
         """Network outputs: left wheel, right wheel, stop (§3.1)."""
 
     @property
-    def sharing(self) -> bool:
-        """True when robots have energy and the station exists (selects the kernel variant)."""
+    def energy(self) -> bool:
+        """True when robots have energy and the station exists: the energy model (the world's
+        ``WorldSpec.energy``; it selects the kernel's variant)."""
+
+    label: ClassVar[str]
+    """The task's name in prose (``resource sharing``)."""
+    fit_preset: ClassVar[str]
+    """The preset of fitness-based evolution on the task (what ``bench random-population`` and
+    the calibration measure)."""
+    phase_preset: ClassVar[str]
+    """The preset whose paper-size generation ``bench scaling`` times phase by phase."""
+    som_behaviours: ClassVar[tuple[str, ...]]
+    """The behaviours the report trains its Kohonen maps on (the paper's Fig. 3, 9, 12)."""
+    run_levels: ClassVar[tuple[float, ...]]
+    """The fitness levels of the report's per-run table (the paper's Tables 2 and 3)."""
+    exploration: ClassVar[tuple[str, str, str] | None]
+    """The behaviour whose explored area the report maps over its first two components (the
+    paper's Fig. 8 and 10), with their axis labels; None: no such map."""
 
     @property
     def behaviour_names(self) -> tuple[str, ...]:
@@ -79,7 +95,7 @@ class SpecTask(ABC):
         return self.spec.n_outputs
 
     @property
-    def sharing(self) -> bool:
+    def energy(self) -> bool:
         return self.spec.energy
 
 

@@ -32,12 +32,13 @@ def random_poses(
     params: SimParams,
     rng: np.random.Generator,
     *,
-    avoid_station: bool,
+    energy: bool,
 ) -> npt.NDArray[np.float64]:
     """(T, R, 3) start poses: centres uniform in the arena at least ``wall_margin`` from the
     walls, headings uniform in [-pi, pi), every pair of robots at least :func:`separation`
-    apart (0.5 m, §3.1) and, in the sharing task, as far from the station. Robots are placed
-    one after the other by rejection sampling; a trial that cannot be completed is started over.
+    apart (0.5 m, §3.1) and, with the ``energy`` model (the sharing task: its station at the
+    centre), as far from the station. Robots are placed one after the other by rejection
+    sampling; a trial that cannot be completed is started over.
     """
     limit = params.arena_half - params.wall_margin
     poses = np.empty((n_trials, n_robots, 3))
@@ -48,7 +49,7 @@ def random_poses(
             while len(placed) < n_robots:
                 for _attempt in range(MAX_ATTEMPTS):
                     x, y = rng.uniform(-limit, limit, 2)
-                    if avoid_station and x * x + y * y < min_sq:
+                    if energy and x * x + y * y < min_sq:
                         continue
                     if all((x - px) ** 2 + (y - py) ** 2 >= min_sq for px, py in placed):
                         placed.append((float(x), float(y)))

@@ -7,6 +7,7 @@ computed from the per-trial accumulators the simulator keeps in float64.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -32,6 +33,17 @@ class Sharing(SpecTask):
 
     n_robots: int = SHARING.robots
     behaviour_names: tuple[str, ...] = ("simple", "extra")
+
+    label: ClassVar[str] = "resource sharing"
+    fit_preset: ClassVar[str] = "sharing-fit"
+    phase_preset: ClassVar[str] = "sharing-pmcns"
+    som_behaviours: ClassVar[tuple[str, ...]] = ("extra", "simple")  # Fig. 9 and 12
+    run_levels: ClassVar[tuple[float, ...]] = (0.2, 0.4, 0.6, 0.8)  # Table 3
+    exploration: ClassVar[tuple[str, str, str] | None] = (  # Fig. 8 and 10
+        "simple",
+        "survivors / N",
+        "mean energy / Emax",
+    )
 
     @property
     def spec(self) -> WorldSpec:

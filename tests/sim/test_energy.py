@@ -31,7 +31,7 @@ def test_always_stop_dies_after_2000_steps_and_fitness_matches_closed_form(make_
     999 500 / 1999 / 1000 = 0.5 (Eq. 7)."""
     sim = make_sim("sharing")
     rng = np.random.default_rng(3)
-    poses = random_poses(1, 5, sim.params, rng, avoid_station=True)
+    poses = random_poses(1, 5, sim.params, rng, energy=True)
     result = sim.run([compile_genome(always_stop(26))], poses)
     assert np.all(result.death_step == 2000)
     task, params = get_task("sharing"), sim.params

@@ -14,7 +14,7 @@ from swarmtai.neat.genome_json import genome_to_dict, load_genome
 from swarmtai.neat.phenotype import activate, compile_genome
 from swarmtai.sim.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

@@ -42,7 +42,7 @@ def test_traces_agree(taichi_sims, task: str) -> None:
     genomes.append(fully_connected(sim.spec.n_inputs, 3, rng))
     phenotypes = [compile_genome(g) for g in genomes]
     assert sum(int(p.conn_recurrent.sum()) for p in phenotypes) > 10
-    poses = random_poses(2, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
+    poses = random_poses(2, sim.spec.robots, sim.params, rng, energy=sim.spec.energy)
     a = sim.run(phenotypes, poses, steps=STEPS, trace=True).trace
     b = ref.run(phenotypes, poses, steps=STEPS, trace=True).trace
     # at the start state every reading agrees to float32 precision
@@ -69,7 +69,7 @@ def test_records_agree_over_a_sharing_run(taichi_sims) -> None:
     ref = ReferenceSimulator(sim.spec, sim.params)
     rng = np.random.default_rng(4)
     phenotypes = [compile_genome(random_complex(26, rng, drive=d)) for d in (0.0, 3.0, 6.0)]
-    poses = random_poses(1, 5, sim.params, rng, avoid_station=True)
+    poses = random_poses(1, 5, sim.params, rng, energy=True)
     a = sim.run(phenotypes, poses, steps=1700)
     b = ref.run(phenotypes, poses, steps=1700)
     assert np.array_equal(a.death_step, b.death_step)

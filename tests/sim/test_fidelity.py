@@ -19,7 +19,7 @@ from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
 from swarmtai.tasks import get_task
 from tests.genomes import full_speed
-from tests.test_energy import poses_with
+from tests.sim.test_energy import poses_with
 
 
 def _sigmoid(x: float) -> float:
@@ -67,7 +67,7 @@ def test_sensors_hold_their_readings_on_odd_steps(make_sim, task: str) -> None:
     genome = full_speed(n_in)
     from swarmtai.tasks.placement import random_poses
 
-    poses = random_poses(2, name_robots, SimParams(), rng, avoid_station=task == "sharing")
+    poses = random_poses(2, name_robots, SimParams(), rng, energy=task == "sharing")
     # put robot 0 close to a wall, facing it, so its obstacle readings change every step
     poses[:, 0] = [1.35, 0.0, 0.0]
     sim = make_sim(task)
@@ -92,7 +92,7 @@ def test_each_genome_can_have_its_own_trials(taichi_sims) -> None:
     genomes = [compile_genome(fully_connected(26, 3, rng)) for _ in range(3)]
     from swarmtai.tasks.placement import random_poses
 
-    own = random_poses(6, 5, sim.params, rng, avoid_station=True).reshape(3, 2, 5, 3)
+    own = random_poses(6, 5, sim.params, rng, energy=True).reshape(3, 2, 5, 3)
     together = sim.run(genomes, own, steps=120, trace=True)
     for g in range(3):
         alone = sim.run([genomes[g]], own[g], steps=120, trace=True)

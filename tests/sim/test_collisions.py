@@ -13,7 +13,7 @@ from swarmtai.neat.phenotype import compile_genome
 from swarmtai.sim.params import SimParams
 from swarmtai.tasks.placement import random_poses
 from tests.genomes import full_speed, random_complex
-from tests.test_energy import poses_with
+from tests.sim.test_energy import poses_with
 
 TOL = 1e-6  # float32 positions, checked in float64
 
@@ -34,7 +34,7 @@ def test_long_random_runs_never_overlap(taichi_sims, task: str) -> None:
     sim = taichi_sims[task]
     rng = np.random.default_rng(11)
     genomes = [random_complex(sim.spec.n_inputs, rng) for _ in range(12)]
-    poses = random_poses(4, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
+    poses = random_poses(4, sim.spec.robots, sim.params, rng, energy=sim.spec.energy)
     result = sim.run([compile_genome(g) for g in genomes], poses, trace=True)
     assert_no_overlap(result.trace.pose)
     # the runs are not trivial: robots moved and ran into each other or the walls
@@ -107,7 +107,7 @@ def test_slide_runs_never_overlap_and_match_the_reference_start(taichi_sims, tas
     sim = TaichiSimulator(tk, SLIDE)
     rng = np.random.default_rng(12)
     genomes = [compile_genome(random_complex(tk.n_inputs, rng, drive=3.0)) for _ in range(6)]
-    poses = random_poses(3, tk.robots, SLIDE, rng, avoid_station=tk.energy)
+    poses = random_poses(3, tk.robots, SLIDE, rng, energy=tk.energy)
     pose = sim.run(genomes, poses, steps=1500, trace=True).trace.pose
     assert_no_overlap(pose)
     ref = ReferenceSimulator(tk, SLIDE).run(genomes[:2], poses[:2], steps=30, trace=True)

@@ -15,7 +15,7 @@ from swarmtai.tasks.placement import load_poses, random_poses
 @pytest.mark.parametrize(("robots", "station"), [(7, False), (5, True)])
 def test_random_poses_respect_the_constraints(robots: int, station: bool) -> None:
     p = SimParams()
-    poses = random_poses(200, robots, p, np.random.default_rng(5), avoid_station=station)
+    poses = random_poses(200, robots, p, np.random.default_rng(5), energy=station)
     assert poses.shape == (200, robots, 3)
     assert np.all(np.abs(poses[..., :2]) <= 1.4)
     assert np.all((poses[..., 2] >= -np.pi) & (poses[..., 2] < np.pi))
@@ -28,9 +28,9 @@ def test_random_poses_respect_the_constraints(robots: int, station: bool) -> Non
 
 def test_random_poses_are_seeded() -> None:
     p = SimParams()
-    a = random_poses(3, 5, p, np.random.default_rng(9), avoid_station=True)
-    b = random_poses(3, 5, p, np.random.default_rng(9), avoid_station=True)
-    c = random_poses(3, 5, p, np.random.default_rng(10), avoid_station=True)
+    a = random_poses(3, 5, p, np.random.default_rng(9), energy=True)
+    b = random_poses(3, 5, p, np.random.default_rng(9), energy=True)
+    c = random_poses(3, 5, p, np.random.default_rng(10), energy=True)
     assert np.array_equal(a, b)
     assert not np.array_equal(a, c)
 

@@ -15,13 +15,13 @@ from swarmtai.neat.phenotype import compile_genome
 from swarmtai.tasks.placement import random_poses
 from tests.genomes import random_complex
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _batch(sim, seed: int, n: int, trials: int):
     rng = np.random.default_rng(seed)
     genomes = [random_complex(sim.spec.n_inputs, rng) for _ in range(n)]
-    poses = random_poses(trials, sim.spec.robots, sim.params, rng, avoid_station=sim.spec.energy)
+    poses = random_poses(trials, sim.spec.robots, sim.params, rng, energy=sim.spec.energy)
     return [compile_genome(g) for g in genomes], poses
 
 

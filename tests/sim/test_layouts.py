@@ -52,8 +52,8 @@ def test_layouts_agree_bit_for_bit(
     task = get_task(task_name, robots)
     rng = np.random.default_rng(robots)
     phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=d)) for d in (0.0, 4.0)]
-    poses = random_poses(2, robots, SimParams(), rng, avoid_station=task.sharing)
-    steps = 1100 if task.sharing else 300  # the sharing runs see deaths (drive 4) and charging
+    poses = random_poses(2, robots, SimParams(), rng, energy=task.energy)
+    steps = 1100 if task.energy else 300  # the sharing runs see deaths (drive 4) and charging
     ref = TaichiSimulator(task).run(phenotypes, poses, steps=steps, trace=True)
     if layout == "world-arrays":
         _state_in_arrays(monkeypatch)
@@ -62,7 +62,7 @@ def test_layouts_agree_bit_for_bit(
         phenotypes, poses, steps=steps, trace=True
     )
     assert_same(ref, other)
-    if task.sharing:
+    if task.energy:
         assert np.any(ref.death_step > 0)
 
 
@@ -80,7 +80,7 @@ def test_layouts_agree_under_the_slide_rule(taichi_cpu, robots: int) -> None:
     params = dataclasses.replace(SimParams(), collision="slide")
     rng = np.random.default_rng(40 + robots)
     phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=d)) for d in (0.0, 4.0)]
-    poses = random_poses(2, robots, params, rng, avoid_station=True)
+    poses = random_poses(2, robots, params, rng, energy=True)
     ref = TaichiSimulator(task, params).run(phenotypes, poses, steps=600, trace=True)
     other = TaichiSimulator(task, params, layout="robot", device_arrays=True).run(
         phenotypes, poses, steps=600, trace=True
@@ -97,7 +97,7 @@ def test_a_batch_cut_into_launches_equals_one_launch(taichi_cpu, monkeypatch, lo
     task = get_task("sharing")
     rng = np.random.default_rng(11)
     phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=d)) for d in (0.0, 4.0)]
-    poses = random_poses(3, task.n_robots, SimParams(), rng, avoid_station=True)
+    poses = random_poses(3, task.n_robots, SimParams(), rng, energy=True)
     if not local:
         _state_in_arrays(monkeypatch)
     one = TaichiSimulator(task).run(phenotypes, poses, steps=1100, trace=True)
@@ -151,7 +151,7 @@ def test_layouts_agree_through_a_revival(taichi_cpu, monkeypatch, layout, device
     genomes = [random_complex(task.n_inputs, rng, drive=d) for d in (0.0, 1.0)]
     genomes.append(feedforward(task.n_inputs, rng))  # copied between sensor updates
     phenotypes = [compile_genome(g) for g in genomes]
-    poses = random_poses(3, task.n_robots, params, rng, avoid_station=True)
+    poses = random_poses(3, task.n_robots, params, rng, energy=True)
     ref = TaichiSimulator(task, params).run(phenotypes, poses, steps=400, trace=True)
     if layout == "world-arrays":
         _state_in_arrays(monkeypatch)

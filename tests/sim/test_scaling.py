@@ -14,15 +14,15 @@ from swarmtai.sim.taichi_sim import TaichiSimulator, grid_size
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses, separation
 from tests.genomes import random_complex
-from tests.test_agreement import agreeing_prefix
-from tests.test_collisions import assert_no_overlap
+from tests.sim.test_agreement import agreeing_prefix
+from tests.sim.test_collisions import assert_no_overlap
 
 
 def _batch(task, rng, genomes=2, trials=2):
     phenotypes = [
         compile_genome(random_complex(task.n_inputs, rng, drive=1.0)) for _ in range(genomes)
     ]
-    poses = random_poses(trials, task.n_robots, SimParams(), rng, avoid_station=task.sharing)
+    poses = random_poses(trials, task.n_robots, SimParams(), rng, energy=task.energy)
     return phenotypes, poses
 
 
@@ -30,7 +30,7 @@ def test_separation_keeps_the_papers_spacing_for_its_swarms() -> None:
     p = SimParams()
     assert separation(p, 5) == separation(p, 7) == 0.5
     assert separation(p, 100) == pytest.approx(0.6 * 2.8 / 10)
-    poses = random_poses(3, 100, p, np.random.default_rng(0), avoid_station=True)
+    poses = random_poses(3, 100, p, np.random.default_rng(0), energy=True)
     d = np.linalg.norm(poses[:, :, None, :2] - poses[:, None, :, :2], axis=-1) + 10 * np.eye(100)
     assert d.min() >= separation(p, 100)
 
@@ -83,7 +83,7 @@ def test_evaluate_with_another_swarm_size(capsys, taichi_cpu) -> None:
 
     from tests.test_cli import run_cli
 
-    genome = Path(__file__).resolve().parents[1] / "examples" / "aggregation-initial.json"
+    genome = Path(__file__).resolve().parents[2] / "examples" / "aggregation-initial.json"
     args = ["evaluate", str(genome), "--task", "aggregation", "--robots", "30", "--trials", "2"]
     code, out, err = run_cli(capsys, *args, "--steps", "100", "--json")
     assert code == 0, err

@@ -68,7 +68,7 @@ def test_a_crowd_reads_what_casting_every_ray_reads(taichi_cpu, task_name, seed)
         apart = all(
             (x - a) ** 2 + (y - b) ** 2 >= (2 * params.robot_radius) ** 2 for a, b, _ in poses
         )
-        off_station = not task.sharing or x * x + y * y > (params.robot_radius + 0.04) ** 2
+        off_station = not task.energy or x * x + y * y > (params.robot_radius + 0.04) ** 2
         if apart and off_station:
             poses.append((x, y, rng.uniform(-math.pi, math.pi)))
     trial = np.array(poses)[None]
