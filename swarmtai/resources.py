@@ -104,21 +104,12 @@ def check_resources(config: Any) -> None:
         )
 
 
-SECONDS_PER_ROBOT_STEP = {"sharing": 3.0e-7, "aggregation": 2.0e-7}
-"""One robot's step (sense, network, act, move, collide, [station, energy]) on one CPU core,
-everything a generation does included, measured with two runs at a time on a 2-core machine
-with 100 genomes x 5 trials + 50 post-evaluation trials x 2500 steps a generation: the quick
-study's sharing runs (5 robots) took 1.8-3.2 s a generation over 100 generations, aggregation
-(7 robots) 1.7-2.1 s over its first 8. Networks that grow make a run's own figure differ;
-`swarmtai bench` measures the machine at hand."""
-
-
 def estimate_seconds(config: Any) -> float:
     """A rough time for the whole run on one core: every generation's evaluations and
-    post-evaluation trials, robot-steps x the task's SECONDS_PER_ROBOT_STEP."""
+    post-evaluation trials, robot-steps x the task's ``seconds_per_robot_step``."""
     from swarmtai.tasks import get_task
 
-    robots = get_task(config.run.task, config.run.robots).n_robots
+    task = get_task(config.run.task, config.run.robots)
     worlds = config.neat.population * config.run.trials + config.run.post_trials
-    steps = config.run.generations * worlds * config.sim.steps * robots
-    return steps * SECONDS_PER_ROBOT_STEP.get(config.run.task, 3.0e-7)
+    steps = config.run.generations * worlds * config.sim.steps * task.n_robots
+    return steps * task.seconds_per_robot_step

@@ -28,16 +28,17 @@ def record(
     energy: ti.template(),
     trace: ti.template(),
 ):
-    """Step 9, record: (energy) the step's float64 statistics of F_s, b_simple and b_extra
-    (Eq. 6-8: the energy sum with dead robots at 0; over the living robots, when there are any,
-    the mean energy, speed and distance to the station); every ``sample_every`` steps the
+    """Step 9, record: (with the energy model) the step's float64 statistics of F_s, b_simple and
+    b_extra (Eq. 6-8: the energy sum with dead robots at 0; over the living robots, when there are
+    any, the mean energy, speed and distance to the station); every ``sample_every`` steps the
     positions (aggregation's behaviours, Eq. 2-5); with ``trace`` the full state.
 
     The float64 sums over the robots run in robot order. Their loop has an exit that is never
     taken (no death step is below ALIVE) but that the compiler cannot rule out, so it does not
     vectorise the loop: a vectorised sum adds in another order, and float addition is not
     associative, so the last bits would depend on whether the state lives in the thread's
-    variables or in the arrays, and the layouts must agree bit for bit."""
+    variables or in the arrays, and the layouts must agree bit for bit (remove the exit and
+    tests/sim/test_layouts.py fails on the sharing statistics)."""
     if ti.static(energy):
         n_alive = 0
         step_energy = ti.cast(0.0, f64)

@@ -63,7 +63,8 @@ def sense(
 ):
     """Sense (paper §3.1, §4.1): write robot ``r``'s readings into its input slots (``me``:
     :func:`robot_values`): ray-cast obstacle and robot rings, then the count sensor
-    (aggregation) or the station ring, energy and charging flag (energy); a ring reads
+    (aggregation) or, with the energy model, the station ring, energy and charging flag; a
+    ring reads
     ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's centre
     and see only the station, which nothing occludes (the original's
     ``setChargingStationSensor``); the charging flag is +1 while the station holds the robot

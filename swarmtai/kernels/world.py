@@ -141,7 +141,7 @@ def finish_step(
     trace: ti.template(),
 ):
     """Steps 6-9 of world ``w``, once every robot's move is decided: apply, station, energy
-    (energy), record; then the neighbour grid is rebuilt for the next step."""
+    (with the energy model), record; then the neighbour grid is rebuilt for the next step."""
     apply_moves(A, C, S, w)
     charged = -1
     if ti.static(energy):

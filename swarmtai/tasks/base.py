@@ -56,6 +56,9 @@ class Task(Protocol):
     """The behaviours the report trains its Kohonen maps on (the paper's Fig. 3, 9, 12)."""
     run_levels: ClassVar[tuple[float, ...]]
     """The fitness levels of the report's per-run table (the paper's Tables 2 and 3)."""
+    seconds_per_robot_step: ClassVar[float]
+    """One robot's step on one CPU core, everything a generation does included, as measured on
+    a 2-core machine (``swarmtai presets`` estimates a run's time from it)."""
     exploration: ClassVar[tuple[str, str, str] | None]
     """The behaviour whose explored area the report maps over its first two components (the
     paper's Fig. 8 and 10), with their axis labels; None: no such map."""

@@ -113,3 +113,49 @@ def test_fitness_and_random_modes() -> None:
     ]
     rand = Scorer("random").score(fit, np.zeros((2, 1)), 0, np.random.default_rng(0))
     assert rand.tolist() == np.random.default_rng(0).random(2).tolist()
+
+
+def test_a_scorer_from_config_takes_every_search_value() -> None:
+    from swarmtai.config import build_config
+
+    search = build_config("sharing-pmcns", ["search.k=7", "search.rho=0.3"]).search
+    scorer = Scorer.from_config(search)
+    assert (scorer.mode, scorer.k, scorer.rho) == ("pmcns", 7, 0.3)
+    assert (scorer.percentile, scorer.smoothing) == (
+        search.pmcns_percentile,
+        search.pmcns_smoothing,
+    )
+    assert (scorer.archive_probability, scorer.knn) == (search.archive_probability, search.knn)
+    assert (scorer.archive, scorer.mc) == (None, 0.0)
+
+
+def test_a_restored_scorer_scores_as_the_one_it_was_saved_from() -> None:
+    """A checkpoint keeps the criterion and the archive's length; the stored archive may hold
+    rows of a later, discarded generation, which the restore drops."""
+    rng = np.random.default_rng(4)
+    scorer = Scorer("pmcns", k=2, archive_probability=0.5)
+    for g in range(3):
+        scorer.score(rng.random(6), rng.random((6, 2)), g, rng)
+    state = scorer.state()
+    assert state == {"mc": scorer.mc, "archive_size": len(scorer.archive)}
+    assert state["mc"] > 0.0
+    assert state["archive_size"] > 0
+    saved = Archive(2, scorer.archive.behaviours.copy(), scorer.archive.generations.copy())
+    stale = Archive(2, saved.behaviours.copy(), saved.generations.copy())
+    stale.add(np.full((4, 2), 9.0), 3, 1.0, rng)  # a discarded generation's rows
+    restored = Scorer("pmcns", k=2, archive_probability=0.5)
+    restored.restore(state, stale)
+    assert len(restored.archive) == state["archive_size"]
+    assert np.array_equal(restored.archive.behaviours, saved.behaviours)
+    fitness, behaviours = rng.random(6), rng.random((6, 2))
+    a = scorer.score(fitness, behaviours, 3, np.random.default_rng(9))
+    b = restored.score(fitness, behaviours, 3, np.random.default_rng(9))
+    assert np.array_equal(a, b)
+    assert restored.mc == scorer.mc
+
+
+def test_restoring_without_an_archive() -> None:
+    scorer = Scorer("fitness")
+    scorer.restore({"mc": 0.25, "archive_size": 0}, None)
+    assert (scorer.mc, scorer.archive) == (0.25, None)
+    assert scorer.state() == {"mc": 0.25, "archive_size": 0}
