@@ -70,6 +70,7 @@ def random_population(
         )
     return {
         "task": task_name,
+        "fit_preset": get_task(task_name).fit_preset,
         "genomes": genomes,
         "trials": trials,
         "overrides": list(overrides),
@@ -82,7 +83,8 @@ def random_population(
 def format_random_population(result: dict[str, Any]) -> str:
     """One line per seed and the mean, for a terminal."""
     lines = [
-        f"random initial populations, {result['task']}: {result['genomes']} genomes x "
+        f"random initial populations, {get_task(result['task']).label} "
+        f"({result['fit_preset']}): {result['genomes']} genomes x "
         f"{result['trials']} trials {' '.join(result['overrides'])}".rstrip(),
         f"{'seed':<6}{'best fitness':>14}{'mean fitness':>14}{'with a survivor':>17}",
     ]
