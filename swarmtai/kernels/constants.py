@@ -37,7 +37,6 @@ SCALARS = (
     "n_rob_rays",
     "n_sta_rays",
     "node_stride",
-    "lanes",
     "grid_n",
     "sensor_period",
     "collision",
@@ -55,6 +54,7 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
     (
         *SCALARS,
         "n_robots",
+        "lanes",
         "grid",
         "swarm",
         "half",
@@ -117,6 +117,7 @@ def kernel_constants(params, ints, n_robots, grid, swarm):
     n_obs, n_rob, n_sta = values["n_obs_rays"], values["n_rob_rays"], values["n_sta_rays"]
     derived = {
         "n_robots": n_robots,
+        "lanes": n_robots,  # a world's robots side by side in every node slot
         "grid": grid,
         "swarm": swarm,
         "half": half,
@@ -148,12 +149,12 @@ def kernel_constants(params, ints, n_robots, grid, swarm):
         "wall_slide": f("wall_slide"),
         "robot_slide": f("robot_slide"),
         "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
-        "partial_stride": values["node_stride"] // 2 * values["lanes"],
+        "partial_stride": values["node_stride"] // 2 * n_robots,
         "obs_ring": ring_of(0, n_obs, rad),
         "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
         "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),
     }
     for name, value in derived.items():
-        if name not in ("grid", "swarm", "n_robots", "obs_ring", "rob_ring", "sta_ring"):
+        if name not in ("grid", "swarm", "n_robots", "lanes", "obs_ring", "rob_ring", "sta_ring"):
             derived[name] = variable(value)
     return Consts(**values, **derived)

@@ -63,6 +63,21 @@ def record(
             S.stats[ALIVE_ENERGY] = S.stats[ALIVE_ENERGY] + step_energy * inv
             S.stats[ALIVE_SPEED] = S.stats[ALIVE_SPEED] + step_speed * C.wheel_scale * inv
             S.stats[ALIVE_DISTANCE] = S.stats[ALIVE_DISTANCE] + step_dist * inv
+    record_state(A, C, S, w, t, charged, trace)
+
+
+@ti.func
+def record_state(
+    A: ti.template(),
+    C: ti.template(),
+    S: ti.template(),
+    w: i32,
+    t: i32,
+    charged: i32,
+    trace: ti.template(),
+):
+    """The state after step ``t``: every ``sample_every`` steps the positions, and with
+    ``trace`` the poses, energies and which robot the station ``charged``."""
     if (t + 1) % C.sample_every == 0:
         i_s = (t + 1) // C.sample_every - 1
         for r in range(C.n_robots):
@@ -91,14 +106,4 @@ def record_settled(
     ``trace`` the same poses and energies (0) and no charge; the statistics add nothing, and
     the inputs and outputs of the dead stay unwritten (NaN)."""
     for s in range(t + 1, t1):
-        if (s + 1) % C.sample_every == 0:
-            i_s = (s + 1) // C.sample_every - 1
-            for r in range(C.n_robots):
-                A.samples[w, i_s, r, 0] = S.x[r]
-                A.samples[w, i_s, r, 1] = S.y[r]
-        if ti.static(trace):
-            for r in range(C.n_robots):
-                for k in ti.static(range(POSE)):
-                    A.tr_pose[w, s + 1, r, k] = S[k][r]
-                A.tr_energy[w, s + 1, r] = S.energy[r]
-                A.tr_charge[w, s, r] = ti.cast(0, ti.i8)
+        record_state(A, C, S, w, s, -1, trace)

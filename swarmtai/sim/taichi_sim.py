@@ -64,18 +64,18 @@ class _Buffers:
         samples: int,
         cells: int,
         device: bool,
-        lanes: int,
     ) -> None:
         self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
-        self.cells, self.device, self.lanes = cells, device, lanes
+        self.cells, self.device = cells, device
         from swarmtai.kernels.state import N_SCRATCH, N_WORLD
 
         make = _device_zeros if device else np.zeros
         self.pose = make((worlds, robots, 3), np.float32)
         self.energy = make((worlds, robots), np.float64)
         self.death = make((worlds, robots), np.int32)
-        self.values = make((worlds * 2 * nodes * lanes,), np.float32)
-        self.partial = make((worlds * nodes * lanes,), np.float32)
+        # a world's robots side by side in every node slot (kernels.network.robot_values)
+        self.values = make((worlds * 2 * nodes * robots,), np.float32)
+        self.partial = make((worlds * nodes * robots,), np.float32)
         self.scratch = make((worlds, robots, N_SCRATCH), np.float32)
         self.world = make((worlds, N_WORLD), np.float64)
         self.grid_start = make((worlds, cells + 1), np.int32)
@@ -103,13 +103,10 @@ class _Buffers:
             "stats": self.stats,
         }
 
-    def fits(
-        self, worlds: int, robots: int, nodes: int, samples: int, cells: int, lanes: int
-    ) -> bool:
+    def fits(self, worlds: int, robots: int, nodes: int, samples: int, cells: int) -> bool:
         return (
             worlds <= self.worlds
             and robots == self.robots
-            and lanes == self.lanes
             and nodes <= self.nodes
             and samples <= self.samples
             and cells <= self.cells
@@ -185,13 +182,13 @@ class TaichiSimulator:
         self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
-        self, worlds: int, robots: int, nodes: int, samples: int, cells: int, lanes: int
+        self, worlds: int, robots: int, nodes: int, samples: int, cells: int
     ) -> _Buffers:
         """The buffers, reallocated (geometrically larger) only when this batch does not fit."""
         b = self._buffers
-        if b is None or b.robots != robots or b.lanes != lanes:
-            b = _Buffers(worlds, robots, nodes, samples, cells, self.device, lanes)
-        elif not b.fits(worlds, robots, nodes, samples, cells, lanes):
+        if b is None or b.robots != robots:
+            b = _Buffers(worlds, robots, nodes, samples, cells, self.device)
+        elif not b.fits(worlds, robots, nodes, samples, cells):
             b = _Buffers(
                 _grow(b.worlds, worlds),
                 robots,
@@ -199,7 +196,6 @@ class TaichiSimulator:
                 _grow(b.samples, samples),
                 max(b.cells, cells),
                 self.device,
-                lanes,
             )
         self._buffers = b
         return b
@@ -231,8 +227,7 @@ class TaichiSimulator:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
         k = self._step
         local = n_r <= k.LOCAL_ROBOTS  # a thread keeps the swarm's state in its own variables
-        lanes = n_r  # robots side by side in the node values
-        buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n, lanes)
+        buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
         links = held.held_links(batch)  # which links change between sensor updates
         code = 2 * batch.conn_src + batch.conn_recurrent
         inputs: dict[str, Any] = {
@@ -261,7 +256,6 @@ class TaichiSimulator:
             "n_rob_rays": p.robot_rays,
             "n_sta_rays": p.station_rays,
             "node_stride": 2 * buf.nodes,
-            "lanes": lanes,
             "grid_n": grid_n,
             "sensor_period": p.sensor_period,
             **choice_codes(p),  # collision, charge_select, charging_input, energy_order
