@@ -42,22 +42,28 @@ class HeldLinks:
 
 
 def held_links(batch: PhenotypeBatch) -> HeldLinks:
-    """The :class:`HeldLinks` of every genome of ``batch`` (module docstring)."""
-    start, src, rec = batch.conn_start, batch.conn_src, batch.conn_recurrent.astype(bool)
-    n_eval = len(batch.order)
-    link_order = np.arange(max(int(start[-1]), len(src)), dtype=np.int64)
-    split = np.array(start[1:], np.int32)  # a node that does not move: every link held
-    moving = np.zeros(n_eval, np.int32)
+    """The :class:`HeldLinks` of every genome of ``batch`` (module docstring). Plain Python
+    over lists: a node's status needs its sources' first, one node after the other, and a
+    paper-size batch has some 3000 nodes, too few for NumPy to pay per node."""
+    start = batch.conn_start.tolist()
+    src = batch.conn_src.tolist()
+    rec = batch.conn_recurrent.tolist()
+    order = batch.order.tolist()
+    eval_start = batch.eval_start.tolist()
+    link_order = list(range(max(start[-1], len(src))))
+    split = start[1:]  # a node that does not move: every link held
+    moving = [0] * len(order)
     for g in range(batch.n_genomes):
-        moves = np.zeros(batch.max_nodes, bool)  # by local node index
-        for e in range(int(batch.eval_start[g]), int(batch.eval_start[g + 1])):
-            a, b = int(start[e]), int(start[e + 1])
-            changing = rec[a:b] | moves[src[a:b]]
-            if changing.any():
-                links = np.arange(a, b)
-                kept = links[~changing]
-                link_order[a:b] = np.concatenate([kept, links[changing]])
+        moves: set[int] = set()  # local indices of this genome's moving nodes
+        for e in range(eval_start[g], eval_start[g + 1]):
+            a, b = start[e], start[e + 1]
+            kept = [q for q in range(a, b) if not rec[q] and src[q] not in moves]
+            if len(kept) < b - a:
+                kept_set = set(kept)
+                link_order[a:b] = kept + [q for q in range(a, b) if q not in kept_set]
                 split[e] = a + len(kept)
                 moving[e] = 1
-                moves[batch.order[e]] = True
-    return HeldLinks(link_order, split, moving)
+                moves.add(order[e])
+    return HeldLinks(
+        np.array(link_order, np.int64), np.array(split, np.int32), np.array(moving, np.int32)
+    )
