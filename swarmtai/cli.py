@@ -219,7 +219,7 @@ def evolve(
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
     from swarmtai.config import build_config
     from swarmtai.resources import check_resources
-    from swarmtai.runs import new_run, prepare_new_run, resumed_run, run_dir_name
+    from swarmtai.runs import new_run, resumed_run, run_dir_name
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
@@ -254,14 +254,15 @@ def evolve(
         }
         config = build_config(preset, overrides, shortcuts)
         run_dir = out or Path("runs") / run_dir_name(preset, config.run.seed)
-        # the folder is refused (read only) before Taichi starts: an error exit then has no
-        # Taichi threads to tear down (one such exit was seen to crash at teardown)
-        prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)
         check_resources(config)
         from swarmtai.sim import backend
 
-        backend.init(arch)  # a backend that cannot start fails before anything is written
-        with new_run(run_dir, config, overwrite=overwrite) as run:
+        # the folder is checked before Taichi starts (an error exit then has no Taichi threads
+        # to tear down: one such exit was seen to crash there), and a backend that cannot start
+        # fails before anything is written
+        with new_run(
+            run_dir, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
+        ) as run:
             _run_evolution(run, arch=arch, quiet=quiet)
 
 

@@ -54,7 +54,7 @@ from swarmtai.runs import (
     write_run_config,
 )
 from swarmtai.search.novelty import Archive
-from swarmtai.search.scoring import NOVELTY_MODES, Scorer
+from swarmtai.search.scoring import Scorer
 from swarmtai.tasks import get_task
 from swarmtai.tasks.base import Task
 from swarmtai.tasks.placement import random_poses
@@ -264,7 +264,7 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         best_so_far = checkpoint.best_so_far
         evaluations = checkpoint.evaluations
         kept = None
-        if s.mode in NOVELTY_MODES and checkpoint.archive_size > 0:
+        if checkpoint.archive_size > 0:  # only the novelty modes keep an archive
             stored = read_npz(run_dir / "archive.npz")
             kept = Archive(
                 stored["behaviours"].shape[1], stored["behaviours"], stored["generation"]

@@ -35,7 +35,7 @@ import os
 import re
 import signal
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -547,13 +547,23 @@ class OpenRun:
 
 
 @contextlib.contextmanager
-def new_run(run_dir: Path, config: Any, *, overwrite: bool = False) -> Iterator[OpenRun]:
+def new_run(
+    run_dir: Path,
+    config: Any,
+    *,
+    overwrite: bool = False,
+    before_writing: Callable[[], None] | None = None,
+) -> Iterator[OpenRun]:
     """A fresh run of ``config`` in ``run_dir`` (the run lifecycle, with :func:`resumed_run`):
     the folder is checked before anything is written (a folder of someone else's files, or a
-    run without ``overwrite``, is refused untouched), then locked, the old run's files removed
-    with ``overwrite``; if the block fails before the run finished generation 0, what it wrote
-    is removed again (:func:`abandon_new_run`), so the same command can simply run again."""
+    run without ``overwrite``, is refused untouched), ``before_writing`` is called (what may
+    still fail without a trace: the CLI starts Taichi there, so a refused folder exits before
+    Taichi's threads exist), then the folder is locked and the old run's files removed with
+    ``overwrite``; if the block fails before the run finished generation 0, what it wrote is
+    removed again (:func:`abandon_new_run`), so the same command can simply run again."""
     prepare_new_run(run_dir, overwrite=overwrite, dry_run=True)  # before any lock file
+    if before_writing is not None:
+        before_writing()
     created = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
     acquired = False
