@@ -13,8 +13,7 @@ from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses
 from tests.genomes import full_speed, random_complex
-
-FIELDS = ("final_pose", "final_energy", "death_step", "samples", "stats")
+from tests.sim.test_layouts import assert_same
 
 
 @pytest.mark.parametrize(
@@ -51,9 +50,4 @@ def test_a_settled_world_records_what_running_it_would(
     assert (world.death_step >= 0).all()  # every robot died ...
     assert world.death_step.max() < steps - 100  # ... long before the end
     for other in (robot, chunked):
-        for field in FIELDS:
-            assert np.array_equal(getattr(world, field), getattr(other, field)), field
-        for field in ("pose", "energy", "inputs", "outputs", "charging"):
-            assert np.array_equal(
-                getattr(world.trace, field), getattr(other.trace, field), equal_nan=True
-            ), field
+        assert_same(world, other)
