@@ -25,9 +25,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from swarmtai.behaviours import behaviours_for, get_behaviour
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.config import NeatConfig
+from swarmtai.search.schedule import RHO_SCHEDULES
 from swarmtai.search.scoring import MODES
+from swarmtai.search.weighting import SCALINGS
 from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.sim.params import SimParams
 from swarmtai.tasks import TASKS
@@ -38,7 +41,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-TASK_BEHAVIOURS = {name: task().behaviour_names for name, task in TASKS.items()}
+TASK_BEHAVIOURS = {name: behaviours_for(name) for name in TASKS}
 PLACEMENTS = ("individual", "shared")
 
 
@@ -89,12 +92,28 @@ class SearchSection:
 
     mode: str = "fitness"
     behaviour: str = "simple"
-    """The behaviour characterisation novelty is computed on (cm, cl, cmcl / simple, extra)."""
+    """The behaviour characterisation novelty is computed on (cm, cl, cmcl / simple, extra, and
+    on both tasks state-count and average-state: swarmtai.behaviours)."""
+    behaviour_options: dict[str, Any] = field(default_factory=dict)
+    """The measure's own options (state-count: every, bins, cutoff, distance; average-state:
+    every, windows); unset keys keep the measure's defaults."""
+    behaviour_weights: tuple[float, ...] = ()
+    """Manual weights, one per component of a vector behaviour (empty: none;
+    swarmtai.search.weighting)."""
+    behaviour_scaling: str = "none"
+    """none, or archive-spread: each component divided by its range over population and archive."""
     k: int = 15
     archive_probability: float = 0.02
     pmcns_percentile: float = 0.5
     pmcns_smoothing: float = 0.25
     rho: float = 0.75
+    rho_schedule: str = "constant"
+    """How scalarization's novelty weight changes: constant (rho), linear (rho_start to
+    rho_end) or adaptive (from rho, within [rho_start, rho_end]; swarmtai.search.schedule)."""
+    rho_start: float = 1.0
+    rho_end: float = 0.5
+    rho_step: float = 0.05
+    rho_patience: int = 5
     knn: str = "auto"
     """auto (BallTree below 20 dimensions, brute force from 20 up), balltree or brute."""
 
@@ -105,7 +124,31 @@ class SearchSection:
             raise SwarmtaiError(f"search.knn must be auto, balltree or brute, got {self.knn!r}")
         if self.k < 1:
             raise SwarmtaiError(f"search.k must be >= 1, got {self.k}")
-        for name in ("archive_probability", "pmcns_percentile", "pmcns_smoothing", "rho"):
+        if self.behaviour_scaling not in SCALINGS:
+            raise SwarmtaiError(
+                f"search.behaviour_scaling must be one of {', '.join(SCALINGS)}, "
+                f"got {self.behaviour_scaling!r}"
+            )
+        if any(w < 0 for w in self.behaviour_weights):
+            raise SwarmtaiError("search.behaviour_weights must be >= 0")
+        if self.rho_schedule not in RHO_SCHEDULES:
+            raise SwarmtaiError(
+                f"search.rho_schedule must be one of {', '.join(RHO_SCHEDULES)}, "
+                f"got {self.rho_schedule!r}"
+            )
+        if self.rho_schedule != "constant" and self.mode != "scalarization":
+            raise SwarmtaiError("search.rho_schedule applies to search.mode = scalarization")
+        if not 1 <= self.rho_patience <= 100_000:
+            raise SwarmtaiError(f"search.rho_patience must be >= 1, got {self.rho_patience}")
+        for name in (
+            "archive_probability",
+            "pmcns_percentile",
+            "pmcns_smoothing",
+            "rho",
+            "rho_start",
+            "rho_end",
+            "rho_step",
+        ):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise SwarmtaiError(f"search.{name} must lie in [0, 1], got {getattr(self, name)}")
 
@@ -169,13 +212,32 @@ class Config:
             description=str(obj.get("description", "")),
             **sections,
         )
-        allowed = TASK_BEHAVIOURS[config.run.task]
-        if config.search.behaviour not in allowed:
-            raise SwarmtaiError(
-                f"search.behaviour must be one of {', '.join(allowed)} for the {config.run.task} "
-                f"task, got {config.search.behaviour!r}"
-            )
+        check_behaviour(config)
         return config
+
+
+def check_behaviour(config: Config) -> None:
+    """The run's behaviour measure exists for its task, its options are valid, it can be
+    computed for the run's trials, and the weights and scaling fit it (user errors)."""
+    from swarmtai.tasks import get_task
+
+    s = config.search
+    behaviour = get_behaviour(s.behaviour, config.run.task)
+    options = behaviour.options(s.behaviour_options)
+    behaviour.check(options, config.sim)
+    if s.behaviour_weights or s.behaviour_scaling != "none":
+        task = get_task(config.run.task, config.run.robots)
+        size = behaviour.dimension(options, config.sim, task)
+        if size is None:
+            raise SwarmtaiError(
+                f"search.behaviour_weights and behaviour_scaling apply to vector behaviours, "
+                f"not to {s.behaviour} (sparse counts)"
+            )
+        if s.behaviour_weights and len(s.behaviour_weights) != size:
+            raise SwarmtaiError(
+                f"search.behaviour_weights holds {len(s.behaviour_weights)} weights; "
+                f"b_{s.behaviour} has {size} components here"
+            )
 
 
 def experiments_path() -> Path:

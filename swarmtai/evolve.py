@@ -33,6 +33,8 @@ from typing import Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.behaviours import BEHAVIOURS
+from swarmtai.behaviours.values import from_arrays, to_arrays
 from swarmtai.config import Config
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evaluation import evaluate_phenotypes
@@ -67,7 +69,8 @@ class GenerationData:
     record: dict[str, Any]
     fitness: npt.NDArray[np.float64]
     scores: npt.NDArray[np.float64]
-    behaviours: dict[str, npt.NDArray[np.float64]]
+    behaviours: dict[str, Any]
+    """Name -> (P, D) vectors or sparse counts (swarmtai.behaviours.values)."""
     best_genome: Genome | None = None
     trajectory: npt.NDArray[np.float32] | None = None
     """(steps + 1, robots, 3) poses of the best genome in one trial, every few generations."""
@@ -210,11 +213,21 @@ def _history(
                 record=record,
                 fitness=pop["fitness"],
                 scores=pop["score"],
-                behaviours={n: pop[f"behaviour_{n}"] for n in names},
+                behaviours={n: from_arrays(pop, f"behaviour_{n}") for n in names},
                 trajectory=path,
             )
         )
     return out
+
+
+def run_behaviours(config: Config) -> tuple[str, ...]:
+    """The behaviours a run stores per individual: its task's own (the paper's, for every run)
+    and its ``search.behaviour`` when that is a measure of its own (the generic measures)."""
+    task = get_task(config.run.task, config.run.robots)
+    names = tuple(task.behaviour_names)
+    if config.search.behaviour not in names:
+        names = (*names, config.search.behaviour)
+    return names
 
 
 def evolve(
@@ -245,13 +258,17 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
     config, run_dir, checkpoint = run.config, run.run_dir, run.checkpoint
     seed = config.run.seed
     task = get_task(config.run.task, config.run.robots)
-    simulator = TaichiSimulator(task, config.sim, arch=arch)  # a bad --arch fails here
+    s = config.search
+    measure = BEHAVIOURS[s.behaviour]
+    options = measure.options(s.behaviour_options)
+    sampling = measure.sampling(options)  # the kernel's state accumulators it needs
+    simulator = TaichiSimulator(task, config.sim, arch=arch, states=sampling)  # bad --arch fails
+    names = run_behaviours(config)
     if checkpoint is None:
         write_config(run_dir, config)
     start = run.start
     discard_after(run_dir, start - 1)
-    s = config.search
-    scorer = Scorer.from_config(s)
+    scorer = Scorer.from_config(s, config.run.generations)
     if checkpoint is None:
         population = Population(task.n_inputs, task.n_outputs, config.neat, seed_rng(seed, 0))
         scoring_rng = seed_rng(seed, 1)
@@ -266,10 +283,18 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         kept = None
         if checkpoint.archive_size > 0:  # only the novelty modes keep an archive
             stored = read_npz(run_dir / "archive.npz")
-            kept = Archive(
-                stored["behaviours"].shape[1], stored["behaviours"], stored["generation"]
-            )
-        scorer.restore({"mc": checkpoint.mc, "archive_size": checkpoint.archive_size}, kept)
+            rows = from_arrays(stored, "behaviours")
+            assert rows is not None  # runs.validate_resume read it
+            kept = Archive.like(rows)
+            kept.behaviours, kept.generations = rows, stored["generation"]
+        scorer.restore(
+            {
+                "mc": checkpoint.mc,
+                "archive_size": checkpoint.archive_size,
+                "schedule": checkpoint.schedule,
+            },
+            kept,
+        )
     wants_trajectories = any(o.wants_trajectories for o in observers)
 
     def trajectory(g: int, genome: Genome) -> npt.NDArray[np.float32] | None:
@@ -280,7 +305,7 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
     history = []
     if observers:
         rebuild = trajectory if wants_trajectories else None
-        history = _history(run_dir, read_records(run_dir), task.behaviour_names, rebuild)
+        history = _history(run_dir, read_records(run_dir), names, rebuild)
     info = RunInfo(config, run_dir, start, history)
     for obs in observers:
         obs.start(info)
@@ -298,9 +323,11 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         ev = evaluate_phenotypes(
             task, simulator, phenotypes, trial_poses(config, task, g, len(genomes))
         )
+        behaviours: dict[str, Any] = dict(ev.behaviours)
+        if not measure.stored:  # a measure of its own accumulators, computed for this run only
+            behaviours[s.behaviour] = measure.describe(task, ev.result, config.sim, options)
         lap("simulation")
-        behaviour = ev.behaviours[s.behaviour]
-        scores = scorer.score(ev.fitness, behaviour, g, scoring_rng)
+        scores = scorer.score(ev.fitness, behaviours[s.behaviour], g, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
         post_poses = stream_poses(config, task, g, POST_TRIALS, config.run.post_trials)
@@ -328,7 +355,7 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
             "evaluations": evaluations,
             "seconds": seconds,
         }
-        data = GenerationData(record, ev.fitness, scores, ev.behaviours, genomes[best], path)
+        data = GenerationData(record, ev.fitness, scores, behaviours, genomes[best], path)
         for obs in observers:
             obs.generation(data)
         lap("logging")
@@ -337,7 +364,8 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
             "score": np.asarray(scores, np.float64),
             "complexity": complexity.astype(np.int64),
         }
-        pop_arrays.update({f"behaviour_{n}": b for n, b in ev.behaviours.items()})
+        for n, b in behaviours.items():
+            pop_arrays.update(to_arrays(b, f"behaviour_{n}"))
         archive = None
         if scorer.archive is not None:
             archive = (scorer.archive.behaviours, scorer.archive.generations)

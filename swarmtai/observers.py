@@ -14,6 +14,7 @@ from typing import Any, TextIO
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.evolve import GenerationData, RunInfo, Summary
 from swarmtai.palette import ROBOT_COLOURS
 from swarmtai.progress import duration
@@ -101,6 +102,7 @@ class RerunObserver:
                 static=True,
             )
         self.behaviour = cfg.search.behaviour
+        self.measure = BEHAVIOURS[self.behaviour]
         for data in info.history:
             self.generation(data)
 
@@ -118,13 +120,14 @@ class RerunObserver:
         ):
             if r.get(key) is not None:
                 rec.log(entity, rr.Scalars(float(r[key])))
-        points = data.behaviours[self.behaviour]
-        flat = points @ projection(points.shape[1])
-        fitness = data.fitness
-        span = float(fitness.max() - fitness.min()) or 1.0
-        shade = ((fitness - fitness.min()) / span * 200 + 55).astype(np.uint8)
-        colours = np.stack([shade, 80 * np.ones_like(shade), 255 - shade], axis=-1)
-        rec.log("behaviour/population", rr.Points2D(flat, colors=colours, radii=0.005))
+        points = self.measure.points(data.behaviours[self.behaviour])
+        if points is not None:  # sparse counts have no points to draw
+            flat = points @ projection(points.shape[1])
+            fitness = data.fitness
+            span = float(fitness.max() - fitness.min()) or 1.0
+            shade = ((fitness - fitness.min()) / span * 200 + 55).astype(np.uint8)
+            colours = np.stack([shade, 80 * np.ones_like(shade), 255 - shade], axis=-1)
+            rec.log("behaviour/population", rr.Points2D(flat, colors=colours, radii=0.005))
         if data.trajectory is not None:
             strips = [data.trajectory[:, i, :2] for i in range(data.trajectory.shape[1])]
             n = len(strips)

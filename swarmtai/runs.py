@@ -132,7 +132,7 @@ class RunWriter:
         record: dict[str, Any],
         population: dict[str, npt.NDArray[Any]],
         best: Genome,
-        archive: tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]] | None,
+        archive: tuple[Any, npt.NDArray[np.int64]] | None,
         checkpoint: Checkpoint,
     ) -> None:
         _fault(generation, "population")
@@ -143,7 +143,12 @@ class RunWriter:
         )
         _fault(generation, "archive")
         if archive is not None:
-            write_npz(self.dir / ARCHIVE, {"behaviours": archive[0], "generation": archive[1]})
+            from swarmtai.behaviours.values import to_arrays
+
+            write_npz(
+                self.dir / ARCHIVE,
+                {**to_arrays(archive[0], "behaviours"), "generation": archive[1]},
+            )
         _fault(generation, "record")
         with open(self.dir / GENERATIONS, "a", encoding="utf-8") as fh:
             fh.write(json.dumps(record) + "\n")
@@ -168,6 +173,9 @@ class Checkpoint:
     archive_size: int
     best_so_far: float | None
     evaluations: int
+    schedule: dict[str, Any] | None = None
+    """The adaptive rho schedule's state (swarmtai.search.schedule); None for every other run,
+    whose file has no such key."""
 
     @property
     def next_generation(self) -> int:
@@ -185,10 +193,12 @@ class Checkpoint:
             "archive_size": self.archive_size,
             "best_so_far": self.best_so_far,
             "evaluations": self.evaluations,
+            **({} if self.schedule is None else {"schedule": self.schedule}),
         }
 
 
-CHECKPOINT_FIELDS = tuple(Checkpoint.__dataclass_fields__)
+CHECKPOINT_FIELDS = tuple(f for f in Checkpoint.__dataclass_fields__ if f != "schedule")
+"""The keys every checkpoint holds (``schedule`` only an adaptive run's)."""
 
 
 def read_checkpoint(run_dir: Path) -> Checkpoint | None:
@@ -206,7 +216,7 @@ def read_checkpoint(run_dir: Path) -> Checkpoint | None:
     for key in CHECKPOINT_FIELDS:
         if key not in obj:
             raise SwarmtaiError(f"corrupt checkpoint {path}: missing '{key}'")
-    return Checkpoint(**{key: obj[key] for key in CHECKPOINT_FIELDS})
+    return Checkpoint(**{key: obj[key] for key in CHECKPOINT_FIELDS}, schedule=obj.get("schedule"))
 
 
 def read_records(run_dir: Path) -> list[dict[str, Any]]:
@@ -318,8 +328,22 @@ class Run:
         return self._fitness_complexity
 
     def behaviours(self, name: str) -> npt.NDArray[np.float64]:
-        """(generations, P, D) behaviour ``name`` of every individual of every generation."""
-        return np.stack([self.population(g)[f"behaviour_{name}"] for g in range(self.generations)])
+        """(generations, P, D) behaviour ``name`` of every individual of every generation (a
+        vector behaviour; :meth:`behaviour_values` reads sparse counts too)."""
+        pops = [self.population(g) for g in range(self.generations)]
+        if pops and f"behaviour_{name}" not in pops[0]:
+            raise SwarmtaiError(
+                f"{self.path}: no vector behaviour {name!r} stored (sparse counts: "
+                "use behaviour_values)"
+            )
+        return np.stack([p[f"behaviour_{name}"] for p in pops])
+
+    def behaviour_values(self, name: str, generation: int) -> Any:
+        """Behaviour ``name`` of one generation's individuals: (P, D) vectors or
+        :class:`~swarmtai.behaviours.values.SparseCounts` (None: not stored)."""
+        from swarmtai.behaviours.values import from_arrays
+
+        return from_arrays(self.population(generation), f"behaviour_{name}")
 
     def best_genome(self, generation: int | None = None) -> Genome:
         """The highest-fitness genome of ``generation`` (default: the last one)."""
@@ -644,6 +668,16 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         raise SwarmtaiError(f"{where}: mc {checkpoint.mc!r} is not a number")
     if checkpoint.best_so_far is not None and not _is_number(checkpoint.best_so_far):
         raise SwarmtaiError(f"{where}: best_so_far {checkpoint.best_so_far!r} is not a number")
+    if config.search.rho_schedule == "adaptive":
+        schedule = checkpoint.schedule
+        if (
+            not isinstance(schedule, dict)
+            or not _is_number(schedule.get("rho"))
+            or not (schedule.get("best") is None or _is_number(schedule.get("best")))
+            or not _is_int(schedule.get("stalled"))
+            or schedule["stalled"] < 0
+        ):
+            raise SwarmtaiError(f"{where}: bad rho schedule state {schedule!r}")
     try:
         rng = np.random.default_rng()
         rng.bit_generator.state = checkpoint.scoring_rng
@@ -680,7 +714,10 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         load_genome(best_path(run_dir, i))
     if checkpoint.archive_size > 0:
         stored = read_npz(run_dir / ARCHIVE)
-        rows = stored.get("behaviours", np.zeros((0, 0))).shape[0]
+        from swarmtai.behaviours.values import from_arrays, n_rows
+
+        values = from_arrays(stored, "behaviours")
+        rows = -1 if values is None else n_rows(values)
         if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
     return config, checkpoint

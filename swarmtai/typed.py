@@ -41,6 +41,8 @@ def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> 
             )
         if expected is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
+        if expected is tuple and isinstance(value, list):  # a TOML array of numbers
+            value = _number_tuple(value, f"{section}.{key}")
         if isinstance(value, bool) != (expected is bool) or not isinstance(value, expected):
             raise SwarmtaiError(
                 f"{section}.{key} must be {expected.__name__}, got {type(value).__name__} {value!r}"
@@ -53,6 +55,21 @@ def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> 
         raise SwarmtaiError(message if section in message else f"{section}: {message}") from None
 
 
+def _number_tuple(values: list[Any], key: str) -> tuple[float, ...]:
+    """A list of finite numbers of size at most MAX_MAGNITUDE, as a tuple of floats."""
+    out = []
+    for value in values:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise SwarmtaiError(f"{key} must be a list of numbers, got {type(value).__name__}")
+        if not abs(value) <= MAX_MAGNITUDE:
+            raise SwarmtaiError(f"{key} must hold finite numbers of size at most {MAX_MAGNITUDE:g}")
+        out.append(float(value))
+    return tuple(out)
+
+
 def section_to_dict(obj: Any) -> dict[str, Any]:
-    """The plain mapping of a section (for config.toml and checkpoints)."""
-    return {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+    """The plain mapping of a section (for config.toml and checkpoints; tuples as lists)."""
+    return {
+        f.name: list(v) if isinstance(v := getattr(obj, f.name), tuple) else v
+        for f in dataclasses.fields(obj)
+    }

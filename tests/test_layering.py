@@ -40,7 +40,12 @@ def test_no_import_crosses_a_contract(folder: str, banned: tuple[str, ...]) -> N
     assert crossing == []
 
 
-KERNEL_CONTRACT = ("swarmtai.sim.layout", "swarmtai.sim.params", "swarmtai.sim.result")
+KERNEL_CONTRACT = (
+    "swarmtai.sim.layout",
+    "swarmtai.sim.params",
+    "swarmtai.sim.result",
+    "swarmtai.sim.states",
+)
 """What the kernels may import from swarmtai besides each other: the simulator's contract."""
 
 

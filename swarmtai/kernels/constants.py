@@ -24,6 +24,10 @@ NEAREST, STILL = range(2)
 INPUT_SELECTED, INPUT_CHARGED = range(2)
 CHARGE_FIRST, TOGETHER = range(2)
 
+STATE_KEYS, STATE_WINDOWS = 1, 2
+"""The bits of the compile-time ``states``: which accumulators of swarmtai.sim.states the record
+step keeps (0: none, the evolution of the paper's own behaviours pays nothing for them)."""
+
 FAR_SQ = 1.0e30
 """A squared distance beyond any arena's (the station's search for the nearest robot)."""
 N_OUT = layout.SHARING.n_outputs
@@ -46,6 +50,9 @@ SCALARS = (
     "energy_order",
     "revive",
     "every_step",
+    "state_every",
+    "state_bins",
+    "state_per_window",
 )
 """The slots of the kernel's integer vector ``ints``, by name."""
 
@@ -57,6 +64,7 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "lanes",
         "grid",
         "swarm",
+        "states",
         "half",
         "rad",
         "wheel_base",
@@ -90,11 +98,12 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
     ),
 )
 """A launch's constants: the integer scalars, the robots per world, the compile-time ``grid``
-flag and ``swarm`` size, then the parameters and what follows from them (float32 for the physics,
+flag, ``swarm`` size and ``states`` (which state accumulators, :data:`STATE_KEYS` |
+:data:`STATE_WINDOWS`), then the parameters and what follows from them (float32 for the physics,
 float64 for the energy), and the three rings (:class:`~swarmtai.kernels.rings.Ring`)."""
 
 
-def kernel_constants(params, ints, n_robots, grid, swarm):
+def kernel_constants(params, ints, n_robots, grid, swarm, states):
     """The :data:`Consts` of a launch, computed once in the kernel's prologue (each a variable
     of the kernel, not recomputed at every use; called at compile time with the kernel's
     ``params`` and ``ints`` arrays). Each value is computed as the docstrings of the step's
@@ -120,6 +129,7 @@ def kernel_constants(params, ints, n_robots, grid, swarm):
         "lanes": n_robots,  # a world's robots side by side in every node slot
         "grid": grid,
         "swarm": swarm,
+        "states": states,
         "half": half,
         "rad": rad,
         "wheel_base": f("wheel_base"),
@@ -155,6 +165,15 @@ def kernel_constants(params, ints, n_robots, grid, swarm):
         "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),
     }
     for name, value in derived.items():
-        if name not in ("grid", "swarm", "n_robots", "lanes", "obs_ring", "rob_ring", "sta_ring"):
+        if name not in (
+            "grid",
+            "swarm",
+            "states",
+            "n_robots",
+            "lanes",
+            "obs_ring",
+            "rob_ring",
+            "sta_ring",
+        ):
             derived[name] = variable(value)
     return Consts(**values, **derived)

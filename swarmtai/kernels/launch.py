@@ -25,7 +25,7 @@ from swarmtai.kernels.constants import SCALARS, STOP, kernel_constants
 from swarmtai.kernels.state import LOCAL_ROBOTS, array_state
 from swarmtai.kernels.world import control, finish_step, run_world, start
 
-f64, f32, i32, i8 = ti.f64, ti.f32, ti.i32, ti.i8
+f64, f32, i32, i64, i8 = ti.f64, ti.f32, ti.i32, ti.i64, ti.i8
 ND = ti.types.ndarray
 
 WORLD, WORLD_ARRAYS, START, THINK, COLLIDE, SETTLE = range(6)
@@ -39,15 +39,28 @@ very unequal cost; with 64 items per world (one does the work) a task holds 8-16
 to 1 and the results stay the same (every test passes) but a post-evaluation's 100 worlds run on
 one core (docs/performance.md, "Small batches")."""
 
-CONTROL = ("energy", "trace", "phase", "grid", "swarm", "t0", "t1", "n_worlds", "n_robots")
+CONTROL = (
+    "energy",
+    "trace",
+    "phase",
+    "grid",
+    "swarm",
+    "states",
+    "t0",
+    "t1",
+    "n_worlds",
+    "n_robots",
+)
 """The kernel's first arguments: the compile-time variant (energy model, trace, phase, grid,
-and ``swarm``: the robots whose networks the WORLD layout evaluates side by side, the swarm's
-size, 0 in the other layouts), the steps and the batch's size."""
+``swarm``: the robots whose networks the WORLD layout evaluates side by side, the swarm's
+size, 0 in the other layouts, and ``states``: the state accumulators kept), the steps and the
+batch's size."""
 Arrays = namedtuple(
     "Arrays",
     "ints params rays init_pose eval_start order bias steep act moving conn_start conn_split"
     " conn_code conn_w pose robot_energy death values partial scratch world grid_start grid_fill"
-    " grid_items grid_cell samples stats tr_pose tr_energy tr_in tr_out tr_charge",
+    " grid_items grid_cell samples stats state_cuts state_keys state_windows tr_pose tr_energy"
+    " tr_in tr_out tr_charge",
 )
 """The kernel's array arguments, in signature order, as the step's functions see them (``A``)."""
 ARGUMENTS = (*CONTROL, *Arrays._fields)
@@ -63,6 +76,7 @@ def run_step(
     phase: ti.template(),
     grid: ti.template(),
     swarm: ti.template(),
+    states: ti.template(),
     t0: i32,
     t1: i32,
     n_worlds: i32,
@@ -94,6 +108,9 @@ def run_step(
     grid_cell: ND(dtype=i32, ndim=2),
     samples: ND(dtype=f32, ndim=4),
     stats: ND(dtype=f64, ndim=2),
+    state_cuts: ND(dtype=f64, ndim=1),
+    state_keys: ND(dtype=i64, ndim=3),
+    state_windows: ND(dtype=f64, ndim=3),
     tr_pose: ND(dtype=f32, ndim=4),
     tr_energy: ND(dtype=f64, ndim=3),
     tr_in: ND(dtype=f32, ndim=4),
@@ -133,6 +150,9 @@ def run_step(
             grid_cell=grid_cell,
             samples=samples,
             stats=stats,
+            state_cuts=state_cuts,
+            state_keys=state_keys,
+            state_windows=state_windows,
             tr_pose=tr_pose,
             tr_energy=tr_energy,
             tr_in=tr_in,
@@ -140,7 +160,7 @@ def run_step(
             tr_charge=tr_charge,
         )
     )
-    C = ti.static(kernel_constants(params, ints, n_robots, grid, swarm))
+    C = ti.static(kernel_constants(params, ints, n_robots, grid, swarm, states))
     if ti.static(phase in (WORLD, WORLD_ARRAYS)):
         for i in range(n_worlds * WORLD_SPREAD):  # world w is item w * WORLD_SPREAD
             if i % WORLD_SPREAD == 0:

@@ -21,7 +21,7 @@ drives these in either layout.
 import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
-from swarmtai.kernels.constants import STOP
+from swarmtai.kernels.constants import STATE_WINDOWS, STOP
 from swarmtai.kernels.energy import settled, update_energy
 from swarmtai.kernels.grid import build_grid
 from swarmtai.kernels.motion import act, apply_moves
@@ -69,6 +69,9 @@ def start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: t
         A.values[w * C.node_stride * C.lanes + i] = 0.0
     for k in ti.static(range(N_STATS)):
         S.stats[k] = 0.0
+    if ti.static(C.states & STATE_WINDOWS):
+        for k in range(A.state_windows.shape[1] * A.state_windows.shape[2]):
+            A.state_windows[w, k // A.state_windows.shape[2], k % A.state_windows.shape[2]] = 0.0
     S.world[W_OWNER] = -1.0
     S.world[W_ANCHOR_X] = 0.0
     S.world[W_ANCHOR_Y] = 0.0
@@ -187,7 +190,7 @@ def run_world(
         finish_step(A, C, S, w, t, energy, trace)
         if ti.static(energy):
             if settled(C, S):  # every robot dead for good: the rest is known (exact)
-                record_settled(A, C, S, w, t, t1, trace)
+                record_settled(A, C, S, w, t, t1, energy, trace)
                 break
     if ti.static(local):
         copy_state(ti.static(array_state(A, w)), S, C.n_robots)

@@ -13,9 +13,13 @@ distances, so the choice never changes a score.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+
+from swarmtai.behaviours.base import Behaviour
+from swarmtai.behaviours.values import SparseCounts, Values, concat, n_rows, take
 
 BRUTE_FROM_DIMENSION = 20
 
@@ -63,12 +67,57 @@ def novelty(
     return scores
 
 
+def novelty_from_distances(distances: npt.NDArray[np.float64], k: int) -> npt.NDArray[np.float64]:
+    """(P,) novelty from the (P, P + A) distances of the P individuals to the population (its
+    first P columns) and the archive: the mean of the k smallest, each individual's distance to
+    itself left out (others at distance 0 count, as in :func:`novelty`)."""
+    d = np.array(distances, np.float64)
+    p = d.shape[0]
+    d[np.arange(p), np.arange(p)] = np.inf
+    n_others = d.shape[1] - 1
+    if n_others < 1:
+        return np.zeros(p)
+    kk = min(k, n_others)
+    return np.partition(d, kk - 1, axis=1)[:, :kk].mean(axis=1)
+
+
+def measure_novelty(
+    measure: Behaviour,
+    options: Any,
+    population: Values,
+    archive: Values,
+    k: int,
+    method: str = "auto",
+    factors: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64]:
+    """(P,) novelty of ``population`` against itself and ``archive`` under ``measure``'s
+    distance: the paper's Euclidean k-NN (:func:`novelty`) for its own characterisations, an
+    exact brute force over the measure's distances otherwise (the sparse counts of the state
+    count among them). ``factors``: component weights of vector behaviours
+    (:mod:`swarmtai.search.weighting`)."""
+    if not isinstance(population, SparseCounts) and factors is not None:
+        population = np.asarray(population) * factors
+        archive = np.asarray(archive).reshape(-1, population.shape[1]) * factors
+    if getattr(measure, "euclidean", False):
+        return novelty(np.asarray(population), np.asarray(archive), k, method)
+    points = concat(population, archive) if n_rows(archive) else population
+    return novelty_from_distances(measure.distances(population, points, options), k)
+
+
+def empty_like(values: Values) -> Values:
+    """No rows, of the form of ``values``."""
+    if isinstance(values, SparseCounts):
+        return SparseCounts.empty()
+    return np.zeros((0, np.asarray(values).shape[1]))
+
+
 @dataclass
 class Archive:
-    """The novelty archive: behaviours and the generation each entered."""
+    """The novelty archive: behaviours (vectors, or sparse counts) and the generation each
+    entered."""
 
     dimension: int
-    behaviours: npt.NDArray[np.float64] = field(default=None)  # type: ignore[arg-type]
+    behaviours: Values = field(default=None)  # type: ignore[assignment]
     generations: npt.NDArray[np.int64] = field(default=None)  # type: ignore[arg-type]
 
     def __post_init__(self) -> None:
@@ -77,20 +126,26 @@ class Archive:
         if self.generations is None:
             self.generations = np.zeros(0, np.int64)
 
+    @classmethod
+    def like(cls, values: Values) -> Archive:
+        """An empty archive for behaviours of the form of ``values``."""
+        dimension = 0 if isinstance(values, SparseCounts) else int(np.asarray(values).shape[1])
+        return cls(dimension, empty_like(values))
+
     def __len__(self) -> int:
-        return int(self.behaviours.shape[0])
+        return n_rows(self.behaviours)
 
     def add(
         self,
-        behaviours: npt.NDArray[np.float64],
+        behaviours: Values,
         generation: int,
         probability: float,
         rng: np.random.Generator,
     ) -> int:
         """Add each behaviour with ``probability`` (one draw per individual, in order); return
         how many joined."""
-        chosen = np.asarray(rng.random(behaviours.shape[0]) < probability, bool)
-        self.behaviours = np.concatenate([self.behaviours, behaviours[chosen]])
+        chosen = np.asarray(rng.random(n_rows(behaviours)) < probability, bool)
+        self.behaviours = concat(self.behaviours, take(behaviours, chosen))
         self.generations = np.concatenate(
             [self.generations, np.full(int(chosen.sum()), generation, np.int64)]
         )
@@ -98,5 +153,5 @@ class Archive:
 
     def truncate(self, size: int) -> None:
         """Keep the first ``size`` entries (used when resuming from a checkpoint)."""
-        self.behaviours = self.behaviours[:size]
+        self.behaviours = take(self.behaviours, np.arange(len(self)) < size)
         self.generations = self.generations[:size]

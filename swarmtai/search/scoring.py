@@ -7,17 +7,25 @@
 | novelty       | novelty against population and archive (Eq. 1) |
 | pmcns         | novelty if fitness >= mc_g, else 0 (Eq. 9-10, §6.1) |
 | scalarization | (1 - rho) fit_n + rho nov_n, min-max normalised per population (Eq. 11-12) |
+
+Novelty is computed on the run's behaviour measure (:mod:`swarmtai.behaviours`) with its own
+distance, its vector components weighted (:mod:`~swarmtai.search.weighting`); scalarization's
+rho follows ``search.rho_schedule`` (:mod:`~swarmtai.search.schedule`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.search.novelty import Archive, novelty
+from swarmtai.behaviours import BEHAVIOURS, Behaviour
+from swarmtai.behaviours.values import Values
+from swarmtai.search.novelty import Archive, measure_novelty
+from swarmtai.search.schedule import RhoSchedule
+from swarmtai.search.weighting import component_weights
 
 if TYPE_CHECKING:
     from swarmtai.config import SearchSection
@@ -71,10 +79,18 @@ class Scorer:
     knn: str = "auto"
     archive: Archive | None = None
     mc: float = 0.0
+    measure: Behaviour = field(default_factory=lambda: BEHAVIOURS["simple"])
+    options: Any = None
+    weights: tuple[float, ...] = ()
+    scaling: str = "none"
+    schedule: RhoSchedule | None = None
+    """The rho of each generation (None: the constant ``rho``)."""
 
     @classmethod
-    def from_config(cls, search: SearchSection) -> Scorer:
-        """The scorer of a run's ``[search]`` section (a fresh archive, mc = 0)."""
+    def from_config(cls, search: SearchSection, generations: int = 1) -> Scorer:
+        """The scorer of a run's ``[search]`` section (a fresh archive, mc = 0) for a run of
+        ``generations`` generations (the linear schedule's length)."""
+        measure = BEHAVIOURS[search.behaviour]
         return cls(
             mode=search.mode,
             k=search.k,
@@ -83,18 +99,42 @@ class Scorer:
             smoothing=search.pmcns_smoothing,
             rho=search.rho,
             knn=search.knn,
+            measure=measure,
+            options=measure.options(search.behaviour_options),
+            weights=search.behaviour_weights,
+            scaling=search.behaviour_scaling,
+            schedule=RhoSchedule(
+                kind=search.rho_schedule,
+                rho=search.rho,
+                rho_start=search.rho_start,
+                rho_end=search.rho_end,
+                step=search.rho_step,
+                patience=search.rho_patience,
+                generations=generations,
+            ),
         )
 
     def state(self) -> dict[str, Any]:
-        """What a checkpoint keeps of the scorer: the PMCNS criterion and how many archive rows
-        count (the rows themselves are the run's ``archive.npz``)."""
-        return {"mc": self.mc, "archive_size": len(self.archive) if self.archive else 0}
+        """What a checkpoint keeps of the scorer: the PMCNS criterion, how many archive rows
+        count (the rows themselves are the run's ``archive.npz``) and the adaptive rho
+        schedule's state (None for the others)."""
+        return {
+            "mc": self.mc,
+            "archive_size": len(self.archive) if self.archive else 0,
+            "schedule": self.schedule.state() if self.schedule else None,
+        }
+
+    def rho_of(self, generation: int) -> float:
+        """Scalarization's novelty weight in ``generation``."""
+        return self.schedule.value(generation) if self.schedule else self.rho
 
     def restore(self, state: dict[str, Any], archive: Archive | None) -> None:
         """Take up a checkpoint's :meth:`state`: its criterion, and the first ``archive_size``
         rows of ``archive`` (the stored archive may hold rows of later, discarded generations;
         None or ``archive_size`` 0: no archive yet)."""
         self.mc = float(state["mc"])
+        if self.schedule is not None:
+            self.schedule.restore(state.get("schedule"))
         size = int(state["archive_size"])
         self.archive = None
         if archive is not None and size > 0 and self.mode in NOVELTY_MODES:
@@ -104,7 +144,7 @@ class Scorer:
     def score(
         self,
         fitness: npt.NDArray[np.float64],
-        behaviours: npt.NDArray[np.float64],
+        behaviours: Values,
         generation: int,
         rng: np.random.Generator,
     ) -> npt.NDArray[np.float64]:
@@ -116,8 +156,24 @@ class Scorer:
         if self.mode not in NOVELTY_MODES:
             raise ValueError(f"unknown scoring mode {self.mode!r}")
         if self.archive is None:
-            self.archive = Archive(behaviours.shape[1])
-        nov = novelty(behaviours, self.archive.behaviours, self.k, self.knn)
+            self.archive = Archive.like(behaviours)
+        factors = None
+        if self.weights or self.scaling != "none":
+            factors = component_weights(
+                np.asarray(behaviours),
+                np.asarray(self.archive.behaviours),
+                self.weights,
+                self.scaling,
+            )
+        nov = measure_novelty(
+            self.measure,
+            self.options,
+            behaviours,
+            self.archive.behaviours,
+            self.k,
+            self.knn,
+            factors,
+        )
         self.archive.add(behaviours, generation, self.archive_probability, rng)
         if self.mode == "novelty":
             return nov
@@ -126,4 +182,7 @@ class Scorer:
             if generation > 0:
                 self.mc = minimal_criterion(self.mc, fitness, self.percentile, self.smoothing)
             return pmcns_scores(nov, fitness, self.mc)
-        return scalarization_scores(nov, fitness, self.rho)
+        rho = self.rho_of(generation)
+        if self.schedule is not None:
+            self.schedule.observe(float(np.max(fitness)))
+        return scalarization_scores(nov, fitness, rho)

@@ -36,6 +36,7 @@ from swarmtai.sim import result as rec
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult, Trace
+from swarmtai.sim.states import StateSampling, state_keys, state_vectors, vector_size
 
 INF = math.inf
 SMALL_TURN = 1e-4
@@ -376,9 +377,11 @@ def simulate(
     *,
     steps: int | None = None,
     trace: bool = False,
+    states: StateSampling | None = None,
 ) -> SimResult:
     """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes, or
-    (G, T, R, 3), each genome's own trials."""
+    (G, T, R, 3), each genome's own trials; ``states``: the sampled sensor-effector states to
+    keep (:mod:`swarmtai.sim.states`)."""
     p, spec = params, world_spec(world)
     steps = p.steps if steps is None else steps
     n_g = len(phenotypes)
@@ -393,6 +396,14 @@ def simulate(
     samples = np.zeros((n_g, n_t, n_s, n_r, 2))
     stats = np.zeros((n_g, n_t, len(rec.STAT_NAMES)))
     n_in = spec.n_inputs
+    sampling = states or StateSampling()
+    n_e = sampling.samples(steps)
+    if sampling.windows and (n_e == 0 or n_e % sampling.windows):
+        raise ValueError(f"{sampling.windows} state windows need a multiple of them in samples")
+    keys = np.zeros((n_g, n_t, n_e, n_r), np.int64) if states and states.bins else None
+    windows = None
+    if states and states.windows:
+        windows = np.zeros((n_g, n_t, states.windows, vector_size(spec)))
     if trace:
         t_pose = np.zeros((n_g, n_t, steps + 1, n_r, 3), np.float32)
         t_energy = np.zeros((n_g, n_t, steps + 1, n_r))
@@ -411,6 +422,17 @@ def simulate(
                     record(stats[g, trial], w, wheels, p)
                 if (t + 1) % p.sample_every == 0:
                     samples[g, trial, (t + 1) // p.sample_every - 1] = np.stack([w.x, w.y], -1)
+                if states and (t + 1) % states.every == 0:
+                    i = (t + 1) // states.every - 1
+                    vectors = state_vectors(
+                        spec, np.nan_to_num(inputs), np.nan_to_num(outputs), w.alive
+                    )
+                    if keys is not None:
+                        keys[g, trial, i] = state_keys(vectors, w.alive, states.bins)
+                    if windows is not None:
+                        window = windows[g, trial, i // (n_e // states.windows)]
+                        for r in range(n_r):  # robot by robot, as the kernel adds
+                            window += vectors[r]
                 if trace:
                     t_pose[g, trial, t + 1] = np.stack([w.x, w.y, w.theta], -1)
                     t_energy[g, trial, t + 1] = w.energy
@@ -422,7 +444,7 @@ def simulate(
             final_energy[g, trial] = w.energy
             death[g, trial] = w.death
     traced = Trace(t_pose, t_energy, t_in, t_out, t_charge) if trace else None
-    return SimResult(final_pose, final_energy, death, samples, stats, traced)
+    return SimResult(final_pose, final_energy, death, samples, stats, traced, keys, windows)
 
 
 def record(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimParams) -> None:
@@ -442,9 +464,16 @@ def record(stats: npt.NDArray, w: _World, wheels: npt.NDArray, p: SimParams) -> 
 class ReferenceSimulator:
     """The reference simulator behind the same interface as the Taichi one."""
 
-    def __init__(self, world: WorldSpec | HasWorldSpec, params: SimParams | None = None) -> None:
+    def __init__(
+        self,
+        world: WorldSpec | HasWorldSpec,
+        params: SimParams | None = None,
+        *,
+        states: StateSampling | None = None,
+    ) -> None:
         self.spec = world_spec(world)
         self.params = params or SimParams()
+        self.states = states
 
     def run(
         self,
@@ -455,4 +484,6 @@ class ReferenceSimulator:
         trace: bool = False,
     ) -> SimResult:
         """Simulate every genome in every trial; see :func:`simulate`."""
-        return simulate(self.spec, self.params, phenotypes, poses, steps=steps, trace=trace)
+        return simulate(
+            self.spec, self.params, phenotypes, poses, steps=steps, trace=trace, states=self.states
+        )

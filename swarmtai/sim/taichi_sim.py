@@ -24,6 +24,7 @@ from swarmtai.sim import backend, held, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
 from swarmtai.sim.params import KERNEL_PARAMS, SimParams, choice_codes
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
+from swarmtai.sim.states import StateSampling, vector_size
 
 
 def pack_params(p: SimParams) -> npt.NDArray[np.float64]:
@@ -113,7 +114,7 @@ class _Buffers:
         )
 
 
-TI_DTYPES = {"float32": "f32", "float64": "f64", "int32": "i32", "int8": "i8"}
+TI_DTYPES = {"float32": "f32", "float64": "f64", "int32": "i32", "int64": "i64", "int8": "i8"}
 
 
 def _device_zeros(shape: tuple[int, ...], dtype: Any) -> Any:
@@ -152,6 +153,7 @@ class TaichiSimulator:
         device_arrays: bool | None = None,
         launch_steps: int | None = None,
         held_steps: bool = True,
+        states: StateSampling | None = None,
     ) -> None:
         """``grid`` forces the neighbour grid's cells per side (1: all pairs; by default
         :func:`grid_size` chooses); ``layout`` is ``world``, ``robot`` or ``auto`` (world on the
@@ -159,7 +161,8 @@ class TaichiSimulator:
         a GPU); ``launch_steps`` cuts the world layout's one launch into launches of that many
         steps (the state waits in the arrays between them; the results are the same);
         ``held_steps=False`` computes every network on every step instead of only what moves
-        between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same)."""
+        between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same);
+        ``states`` asks for the sampled sensor-effector states (:mod:`swarmtai.sim.states`)."""
         backend.init(arch)
         from swarmtai.kernels import launch  # imported after ti.init, on first use
 
@@ -179,6 +182,7 @@ class TaichiSimulator:
             raise ValueError(f"launch_steps must be at least 1, not {launch_steps}")
         self._launch_steps = launch_steps
         self._every_step = int(not held_steps)
+        self.states = states
         self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
@@ -248,6 +252,7 @@ class TaichiSimulator:
         if self.device:
             inputs = {name: _to_device(x) for name, x in inputs.items()}
         tr = self._trace_arrays(n_w, steps, n_r, trace) if trace else self._untraced
+        sampled = self._state_arrays(n_w, steps, n_r)
         scalars = {
             "n_trials": n_t,
             "n_inputs": spec.n_inputs,
@@ -262,12 +267,14 @@ class TaichiSimulator:
             "charge_delay": p.charge_delay,
             "revive": int(p.revive),
             "every_step": self._every_step,
+            **sampled["scalars"],
         }
         ints = np.array([scalars[name] for name in k.SCALARS], np.int32)
         arrays = {
             "ints": _to_device(ints) if self.device else ints,
             **inputs,
             **buf.state(),
+            **sampled["arrays"],
             "tr_pose": tr["pose"],
             "tr_energy": tr["energy"],
             "tr_in": tr["inputs"],
@@ -283,6 +290,7 @@ class TaichiSimulator:
                 phase=phase,
                 grid=grid_n > 1,
                 swarm=n_r if phase == k.WORLD else 0,  # compiled once per swarm size
+                states=sampled["flags"],
                 t0=t0,
                 t1=t1,
                 n_worlds=n_w,
@@ -318,7 +326,52 @@ class TaichiSimulator:
             samples=_host(buf.sample)[:n_w, :n_s].astype(np.float64).reshape(*shape, n_s, n_r, 2),
             stats=_host(buf.stats)[:n_w].copy().reshape(*shape, len(STAT_NAMES)),
             trace=traced,
+            state_keys=sampled["keys"](shape),
+            state_windows=sampled["windows"](shape),
         )
+
+    def _state_arrays(self, worlds: int, steps: int, robots: int) -> dict[str, Any]:
+        """The state accumulators' kernel arrays and scalars (1-element stand-ins for those not
+        kept), their compile-time flags, and how to read each back as a (G, T, ...) array (None
+        when not kept)."""
+        from swarmtai.kernels.constants import STATE_KEYS, STATE_WINDOWS
+
+        states = self.states or StateSampling()
+        n_e = states.samples(steps)
+        if states.windows and (n_e == 0 or n_e % states.windows):
+            raise ValueError(
+                f"{states.windows} state windows need a multiple of {states.windows} samples, "
+                f"not {n_e} ({steps} steps, one sample every {states.every})"
+            )
+        keys_on, windows_on = self.states is not None and states.bins, states.windows
+        make = _device_zeros if self.device else np.zeros
+        keys = make((worlds, n_e, robots) if keys_on else (1, 1, 1), np.int64)
+        windows = make(
+            (worlds, states.windows, vector_size(self.spec)) if windows_on else (1, 1, 1),
+            np.float64,
+        )
+        cuts = states.cuts() if keys_on else np.zeros(1)
+
+        def read(array: Any, on: Any) -> Any:
+            if not on:
+                return lambda shape: None
+            return lambda shape: _host(array)[:worlds].copy().reshape(*shape, *array.shape[1:])
+
+        return {
+            "arrays": {
+                "state_cuts": _to_device(cuts) if self.device else cuts,
+                "state_keys": keys,
+                "state_windows": windows,
+            },
+            "scalars": {
+                "state_every": states.every,
+                "state_bins": max(states.bins, 1),
+                "state_per_window": n_e // states.windows if windows_on else 1,
+            },
+            "flags": (STATE_KEYS if keys_on else 0) | (STATE_WINDOWS if windows_on else 0),
+            "keys": read(keys, keys_on),
+            "windows": read(windows, windows_on),
+        }
 
     def _trace_arrays(self, worlds: int, steps: int, robots: int, trace: bool) -> dict[str, Any]:
         """Fresh trace arrays (1-element stand-ins when not tracing, made once in __init__);
