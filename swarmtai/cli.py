@@ -500,7 +500,8 @@ def reproduce(
 ) -> None:
     """Run the paper's study (resumably: a second call continues it) into OUT/runs, then write
     OUT/report: the report's figures and tables and paper-comparison.md, every published
-    number and claim beside ours with its test and verdict."""
+    number and claim beside ours with its test and verdict (extensions-comparison.md for the
+    extension study)."""
     from swarmtai.reproduce import reproduce as run_study
     from swarmtai.reproduce import select
     from swarmtai.sweep import Resources
@@ -519,8 +520,8 @@ def reproduce(
         return
     counts = result["all"]
     click.echo(
-        f"{plural(len(result['rows']), 'run')} in {out / 'runs'}; the paper beside ours: "
-        f"{out / 'report' / 'paper-comparison.md'} ({counts['holds']} hold, "
+        f"{plural(len(result['rows']), 'run')} in {out / 'runs'}; the claims beside ours: "
+        f"{result['written'][-1]} ({counts['holds']} hold, "
         f"{counts['contradicted']} contradicted, {counts['inconclusive']} inconclusive, "
         f"{counts['not testable']} not testable)"
     )
@@ -632,6 +633,29 @@ def bench_scaling_command(steps: int, task_name: str, as_json: bool, arch: str) 
 
     result = bench_scaling(arch=arch, steps=steps, task_name=task_name)
     click.echo(json.dumps(result) if as_json else format_scaling(result))
+
+
+@bench.command("behaviours")
+@click.option(
+    "--task",
+    "tasks",
+    multiple=True,
+    type=click.Choice(list(TASKS)),
+    help="Only these tasks (default both).",
+)
+@click.option("--repeats", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@ARCH
+def bench_behaviours_command(
+    tasks: tuple[str, ...], repeats: int, as_json: bool, arch: str
+) -> None:
+    """What each behaviour measure costs a paper-size generation of the committed evolved
+    populations (benchmarks/), against the task's paper measure: simulation, the measure's
+    own computation, and novelty against a 1600-row archive."""
+    from swarmtai.bench_behaviours import bench_behaviours, format_behaviours
+
+    result = bench_behaviours(arch=arch, tasks=tasks or tuple(TASKS), repeats=repeats)
+    click.echo(json.dumps(result) if as_json else format_behaviours(result))
 
 
 @bench.command("xor")

@@ -50,6 +50,10 @@ class Study:
     overrides: tuple[str, ...] = ()
     summary: str = ""
     """One line for ``reproduce --help``."""
+    claims: str = "paper"
+    """The claims file it is checked against: ``paper`` (the paper's numbers and claims,
+    ``analysis/paper.toml``) or ``extensions`` (``analysis/extensions.toml``); the comparison is
+    written to ``report/<claims>-comparison.md``."""
 
 
 QUICK_SIZE = (
@@ -60,6 +64,29 @@ QUICK_SIZE = (
 )
 """The quick study's size per run; docs/reproduction.md shows how it was chosen (the power of
 20 runs against 20 and the measured cost per generation)."""
+
+EXTENSION_PRESETS = (
+    "aggregation-ns-cmcl",
+    "aggregation-ns-state-count",
+    "aggregation-ns-average-state",
+    "sharing-ns",
+    "sharing-ns-state-count",
+    "sharing-ns-average-state",
+    "sharing-ns-extra",
+    "sharing-ns-extra-scaled",
+    "sharing-scalarization",
+    "sharing-scalarization-linear",
+    "sharing-scalarization-adaptive",
+)
+"""The extension study's configurations (docs/extensions.md)."""
+EXTENSION_SIZE = (
+    "run.generations=60",
+    "neat.population=60",
+    "run.trials=5",
+    "run.post_trials=20",
+)
+"""The extension study's size per run: 11 configurations x 5 seeds in about 2 hours on a
+2-core CPU (docs/extensions.md)."""
 
 STUDIES = {
     "paper": Study(
@@ -108,7 +135,22 @@ STUDIES = {
         5,
         summary="the central contrasts at full size, 5 seeds",
     ),
+    "extensions": Study(
+        "extensions",
+        "beyond the paper (its §7): the generic behaviour measures (combined state count, "
+        "sampled average state; Gomes & Christensen, GECCO 2013) against the task-specific "
+        "b_cmcl and b_simple on both tasks, b_extra against b_extra scaled, and constant "
+        "against linear and adaptive scalarization on sharing; 5 seeds each, 60 generations, "
+        "population 60, 5 trials, 20 post-evaluation trials",
+        EXTENSION_PRESETS,
+        5,
+        EXTENSION_SIZE,
+        summary="the generic measures, b_extra scaled and dynamic rho, 5 seeds each",
+        claims="extensions",
+    ),
 }
+
+CLAIMS_FILES = ("paper", "extensions")
 
 
 def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) -> Study:
@@ -122,6 +164,8 @@ def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) ->
         tuple(presets) or chosen.presets,
         chosen.seeds if seeds is None else seeds,
         chosen.overrides,
+        chosen.summary,
+        chosen.claims,
     )
 
 
@@ -211,13 +255,13 @@ def reproduce(
         table_notes,
         verdict_counts,
     )
-    from swarmtai.analysis.paper import load_paper
+    from swarmtai.analysis.paper import PAPER, load_paper
     from swarmtai.analysis.report import check_report_dir, write_report
     from swarmtai.fileio import write_text_atomic
     from swarmtai.runs import check_out_path
     from swarmtai.sweep import Resources, sweep
 
-    paper = load_paper()  # a broken paper.toml is found before hours of runs
+    paper = load_paper(PAPER.with_name(f"{study.claims}.toml"))  # found broken before the runs
     check_out_path(out)
     if out.is_dir():
         foreign = sorted(p.name for p in out.iterdir() if p.name not in ("runs", "report"))
@@ -241,8 +285,11 @@ def reproduce(
     loaded = load_tasks(runs_dir)  # read once, for the report and the comparison
     written = write_report(runs_dir, report_dir, loaded=loaded)
     checks = compare(paper, {t: r for t, r in loaded.items() if isinstance(r, RunSet)})
-    text = comparison_markdown(checks, what_was_run(study, runs_dir, command), table_notes(paper))
-    path = report_dir / "paper-comparison.md"
+    title = "Our study beside the paper" if study.claims == "paper" else "Beyond the paper"
+    text = comparison_markdown(
+        checks, what_was_run(study, runs_dir, command), table_notes(paper), title=title
+    )
+    path = report_dir / f"{study.claims}-comparison.md"
     write_text_atomic(path, text)
     everything = [c for group in checks.values() for c in group]
     return {

@@ -14,21 +14,22 @@ from swarmtai.config import (
 )
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evolve import evolve
-from swarmtai.reproduce import PAPER_PRESETS
+from swarmtai.reproduce import EXTENSION_PRESETS, PAPER_PRESETS
 
 PAPER = list(PAPER_PRESETS)
+EXTENSIONS = [p for p in EXTENSION_PRESETS if p not in PAPER_PRESETS]
 LISTED = [name for name, _ in preset_summaries()]
 TINY = [
     "neat.population=6",
     "run.trials=1",
     "run.post_trials=1",
-    "sim.steps=60",
+    "sim.steps=50",  # 10 state samples: the average state's 10 windows
     "run.generations=1",
 ]
 
 
 def test_the_papers_configurations_are_all_there() -> None:
-    assert [n for n in LISTED if not n.startswith(("smoke-", "tiny-"))] == PAPER
+    assert [n for n in LISTED if not n.startswith(("smoke-", "tiny-"))] == PAPER + EXTENSIONS
     assert all(description for _, description in preset_summaries())
 
 

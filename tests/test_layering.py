@@ -76,7 +76,9 @@ def _string_constants(path: Path) -> list[tuple[int, str]]:
     ]
 
 
-TASK_READERS = ("swarmtai/cli.py", "swarmtai/bench.py", "swarmtai/calibration.py")
+TASK_READERS = ("swarmtai/cli.py", "swarmtai/bench.py", "swarmtai/bench_behaviours.py")
+TASK_READERS += ("swarmtai/calibration.py", "swarmtai/behaviours/state_count.py")
+TASK_READERS += ("swarmtai/behaviours/average_state.py", "swarmtai/behaviours/base.py")
 TASK_READERS += ("swarmtai/observers.py", "swarmtai/analysis")
 
 
@@ -120,6 +122,7 @@ def test_every_task_registers_what_the_readers_need() -> None:
         assert list(task.run_levels) == sorted(task.run_levels)
         if task.exploration is not None:
             assert task.exploration[0] in get_task(name).behaviour_names
+        assert task.generic_baseline in get_task(name).behaviour_names
 
 
 def test_the_tasks_hold_the_paper_input_layouts() -> None:
@@ -161,6 +164,7 @@ def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) ->
         "phase",
         "grid",
         "swarm",
+        "states",
         "t0",
         "t1",
         "n_worlds",

@@ -20,11 +20,20 @@ PREFIX = {
 
 
 def method_label(config: Mapping[str, Any]) -> str:
-    """The paper's method names: Fit, Random, NS-<bc>, PMCNS-<bc>, Scal-<bc> (e.g. NS-cmcl)."""
-    mode = config["search"]["mode"]
+    """The paper's method names: Fit, Random, NS-<bc>, PMCNS-<bc>, Scal-<bc> (e.g. NS-cmcl),
+    and for the extensions (docs/extensions.md) the behaviour's weighting (``-weighted``,
+    ``-scaled``) and a rho schedule other than the constant one (``Scal-simple-linear``)."""
+    search = config["search"]
+    mode = search["mode"]
     label = PREFIX.get(mode, mode)
     if mode in ("novelty", "pmcns", "scalarization"):
-        label += f"-{config['search']['behaviour']}"
+        label += f"-{search['behaviour']}"
+        if search.get("behaviour_weights"):
+            label += "-weighted"
+        if search.get("behaviour_scaling", "none") != "none":
+            label += "-scaled"
+        if search.get("rho_schedule", "constant") != "constant":
+            label += f"-{search['rho_schedule']}"
     return label
 
 

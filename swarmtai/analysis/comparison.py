@@ -659,13 +659,15 @@ def comparison_markdown(
     checks: Mapping[str, Sequence[Check]],
     what_was_run: Sequence[str],
     notes: Mapping[str, str] | None = None,
+    title: str = "Our study beside the paper",
 ) -> str:
-    """``paper-comparison.md``: what was run, a summary of the verdicts, then every claim and
+    """``paper-comparison.md`` (``title`` heads it): what was run, a summary of the verdicts,
+    then every claim and
     number with the paper's value, ours, the test, its p-value and the verdict, and the tables
     cell by cell. ``notes`` (table id -> text) heads each table."""
     everything = [c for group in checks.values() for c in group]
     counts = {name: verdict_counts(group) for name, group in checks.items()}
-    lines = ["# Our study beside the paper", "", *what_was_run, "", "## Summary", ""]
+    lines = [f"# {title}", "", *what_was_run, "", "## Summary", ""]
     lines += ["| | " + " | ".join(VERDICTS) + " |", "|---" * (len(VERDICTS) + 1) + "|"]
     titles = {"values": "numbers", "tables": "table cells (Tables 1-3)", "claims": "claims"}
     for name, count in counts.items():

@@ -231,7 +231,7 @@ def _report_folder(out: Path) -> bool:
         ours = head.is_file() and head.read_text(encoding="utf-8").startswith("# swarmtai report")
     except (OSError, UnicodeDecodeError):
         return False
-    names = ("report.md", "paper-comparison.md")
+    names = ("report.md", "paper-comparison.md", "extensions-comparison.md")
     return ours and all(
         p.is_file() and (p.name in names or p.suffix in (".png", ".csv")) for p in out.iterdir()
     )

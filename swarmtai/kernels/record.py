@@ -5,10 +5,10 @@ the generic behaviour measures (swarmtai.sim.states) and, when asked for, the fu
 
 import taichi as ti
 
+import swarmtai.sim.states as st
 from swarmtai.kernels.constants import STATE_KEYS, STATE_WINDOWS
 from swarmtai.kernels.network import robot_values
 from swarmtai.kernels.state import ALIVE
-from swarmtai.sim import states as st
 from swarmtai.sim.layout import AGGREGATION, POSE, SHARING, STOP_THRESHOLD
 from swarmtai.sim.result import (
     ALIVE_DISTANCE,

@@ -8,6 +8,13 @@ Nearest neighbours come from scikit-learn: a BallTree in low dimensions, brute f
 ``BRUTE_FROM_DIMENSION`` up, where it is measurably faster (docs/performance.md: at 50-100
 dimensions brute force takes 17-23 ms against 125-360 ms for the tree). Both return the same
 distances, so the choice never changes a score.
+
+Other behaviour measures (:mod:`swarmtai.behaviours`) bring their own distance: the combined
+state count's Bray-Curtis or Euclidean over sparse counts, the average state's normalised
+Manhattan. For them :func:`measure_novelty` computes every distance between the population and
+population + archive exactly (a brute force; over sparse counts a tree is the wrong tool) and
+takes the same mean of the k nearest (:func:`novelty_from_distances`). The archive holds vectors
+or sparse counts alike.
 """
 
 from __future__ import annotations

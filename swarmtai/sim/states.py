@@ -152,19 +152,19 @@ def from_trace(
     spec: WorldSpec,
     inputs: npt.NDArray[np.floating],
     outputs: npt.NDArray[np.floating],
-    death_step: npt.NDArray[np.integer],
+    energy: npt.NDArray[np.floating],
     sampling: StateSampling,
 ) -> tuple[npt.NDArray[np.int64] | None, npt.NDArray[np.float64] | None]:
-    """The two accumulators from a full trace: (..., steps, R, n_inputs) inputs and outputs,
-    (..., R) death steps (a robot dead from its death step on, for good; not for a run that
-    revives robots). Returns (..., E, R) keys and (..., W, V) window sums, or None for the
-    accumulators ``sampling`` does not ask for (the simulators' definition, in NumPy)."""
+    """The two accumulators from a full trace: (..., steps, R, n_inputs) inputs, (..., steps,
+    R, 3) outputs and (..., steps + 1, R) energies (a robot is alive after step t when its
+    energy after it is above 0, revivals included). Returns (..., E, R) keys and (..., W, V)
+    window sums, or None for the accumulators ``sampling`` does not ask for (the simulators'
+    definition, in NumPy)."""
     steps = inputs.shape[-3]
     n_samples = sampling.samples(steps)
     at = np.arange(1, n_samples + 1) * sampling.every - 1
     x, o = inputs[..., at, :, :], outputs[..., at, :, :]
-    death = np.asarray(death_step)[..., None, :]
-    alive = (death < 0) | (death > at[:, None])
+    alive = np.asarray(energy)[..., at + 1, :] > 0
     vectors = state_vectors(spec, np.nan_to_num(x), np.nan_to_num(o), alive)
     keys = state_keys(vectors, alive, sampling.bins) if sampling.bins else None
     windows = None

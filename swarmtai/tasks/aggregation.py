@@ -54,6 +54,7 @@ class Aggregation(SpecTask):
     phase_preset: ClassVar[str] = "aggregation-ns-cmcl"
     som_behaviours: ClassVar[tuple[str, ...]] = ("cm",)  # Fig. 3
     run_levels: ClassVar[tuple[float, ...]] = (0.6, 0.7, 0.8, 0.85)  # Table 2
+    generic_baseline: ClassVar[str] = "cmcl"
     # the quick study's size (100 x 5 + 50 trials of 2500 steps), two runs at a time on 2 cores:
     # 1.7-2.1 s a generation over the first 8
     seconds_per_robot_step: ClassVar[float] = 2.0e-7

@@ -59,6 +59,9 @@ class Task(Protocol):
     seconds_per_robot_step: ClassVar[float]
     """One robot's step on one CPU core, everything a generation does included, as measured on
     a 2-core machine (``swarmtai presets`` estimates a run's time from it)."""
+    generic_baseline: ClassVar[str]
+    """The task's own behaviour the generic measures are compared with (GECCO 2013: b_cmcl in
+    aggregation, b_simple in sharing; ``bench behaviours`` and the extension study)."""
     exploration: ClassVar[tuple[str, str, str] | None]
     """The behaviour whose explored area the report maps over its first two components (the
     paper's Fig. 8 and 10), with their axis labels; None: no such map."""

@@ -39,6 +39,7 @@ class Sharing(SpecTask):
     phase_preset: ClassVar[str] = "sharing-pmcns"
     som_behaviours: ClassVar[tuple[str, ...]] = ("extra", "simple")  # Fig. 9 and 12
     run_levels: ClassVar[tuple[float, ...]] = (0.2, 0.4, 0.6, 0.8)  # Table 3
+    generic_baseline: ClassVar[str] = "simple"
     # the quick study's sharing runs, two at a time on 2 cores: 1.8-3.2 s a generation over 100
     seconds_per_robot_step: ClassVar[float] = 3.0e-7
     exploration: ClassVar[tuple[str, str, str] | None] = (  # Fig. 8 and 10

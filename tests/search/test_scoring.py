@@ -137,7 +137,7 @@ def test_a_restored_scorer_scores_as_the_one_it_was_saved_from() -> None:
     for g in range(3):
         scorer.score(rng.random(6), rng.random((6, 2)), g, rng)
     state = scorer.state()
-    assert state == {"mc": scorer.mc, "archive_size": len(scorer.archive)}
+    assert state == {"mc": scorer.mc, "archive_size": len(scorer.archive), "schedule": None}
     assert state["mc"] > 0.0
     assert state["archive_size"] > 0
     saved = Archive(2, scorer.archive.behaviours.copy(), scorer.archive.generations.copy())
@@ -158,4 +158,4 @@ def test_restoring_without_an_archive() -> None:
     scorer = Scorer("fitness")
     scorer.restore({"mc": 0.25, "archive_size": 0}, None)
     assert (scorer.mc, scorer.archive) == (0.25, None)
-    assert scorer.state() == {"mc": 0.25, "archive_size": 0}
+    assert scorer.state() == {"mc": 0.25, "archive_size": 0, "schedule": None}

@@ -1,0 +1,134 @@
+"""The extensions' presets, configuration and runs (docs/extensions.md): each new preset runs
+through the CLI, a state-count and an adaptive run resume exactly after a SIGKILL, and bad
+options are one-line errors."""
+
+from __future__ import annotations
+
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarmtai.behaviours.values import SparseCounts
+from swarmtai.cli import main
+from swarmtai.config import build_config
+from swarmtai.errors import SwarmtaiError
+from swarmtai.runs import FAULT_ENV, load_run
+from tests.test_evolve import contents, swarmtai
+
+NEW_PRESETS = (
+    "aggregation-ns-state-count",
+    "aggregation-ns-average-state",
+    "sharing-ns-state-count",
+    "sharing-ns-average-state",
+    "sharing-ns-extra-scaled",
+    "sharing-scalarization-linear",
+    "sharing-scalarization-adaptive",
+)
+SMALL = ["--generations", "2", "--population", "20", "--trials", "2", "--quiet"]
+SMALL += ["--set", "sim.steps=150"]
+"""The issue's --generations 2 --population 20 --trials 2, in 150-step trials (30 samples: 10
+windows of 3) and 2 post-evaluation trials, so that all seven fit in the suite."""
+
+
+@pytest.mark.parametrize("preset", NEW_PRESETS)
+def test_each_new_preset_runs(preset: str, tmp_path: Path, taichi_cpu: str) -> None:
+    """Through the command line's entry point, in this process (the kernels compile once; a
+    failure would exit with code 2)."""
+    out = tmp_path / preset
+    main(["evolve", "--preset", preset, "--out", str(out), *SMALL, "--set", "run.post_trials=2"])
+    run = load_run(out)
+    assert run.generations == 2
+    behaviour = build_config(preset).search.behaviour
+    values = run.behaviour_values(behaviour, 1)
+    assert values is not None
+    if behaviour == "state-count":
+        assert isinstance(values, SparseCounts)
+        assert len(values) == 20
+        # every genome keeps the states of at least 5 % of its 30 samples
+        assert np.all(values.counts >= 0.05 * 30 - 1e-12)
+        assert len(run.archive["generation"]) == run.records[-1]["archive_size"]
+    elif behaviour == "average-state":
+        width = 12 if preset.startswith("aggregation") else 17
+        assert values.shape == (20, 10 * width)
+        assert np.all(np.abs(values) <= 1.0)
+    else:
+        assert values.shape[0] == 20
+
+
+@pytest.mark.parametrize(
+    ("preset", "extra"),
+    [
+        ("sharing-ns-state-count", ["--set", "sim.energy_max=60.0"]),
+        ("sharing-scalarization-adaptive", ["--set", "search.rho_patience=1"]),
+    ],
+)
+def test_a_killed_run_resumes_to_the_uninterrupted_one(
+    preset: str, extra: list[str], tmp_path: Path
+) -> None:
+    args = [
+        "--preset",
+        preset,
+        "--generations",
+        "4",
+        "--population",
+        "12",
+        "--trials",
+        "2",
+        "--set",
+        "sim.steps=150",
+        "--quiet",
+        "--set",
+        "run.post_trials=2",
+        *extra,
+    ]
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    assert swarmtai("evolve", "--out", str(whole), *args).returncode == 0
+    died = swarmtai("evolve", "--out", str(killed), *args, env={FAULT_ENV: "2:record"})
+    assert died.returncode == -signal.SIGKILL
+    resumed = swarmtai("evolve", "--resume", str(killed), "--quiet")
+    assert resumed.returncode == 0, resumed.stderr
+    assert contents(killed) == contents(whole)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["search.behaviour_options={bins = 20}"], "bins must be in 2..12"),
+        (["search.behaviour_options={colour = 1}"], "unknown key search.behaviour_options.colour"),
+        (["search.behaviour_weights=[1.0]"], "state-count \\(sparse counts\\)"),
+        (["search.behaviour_scaling=archive-spread"], "apply to vector behaviours"),
+    ],
+)
+def test_bad_state_count_options_are_user_errors(overrides: list[str], message: str) -> None:
+    with pytest.raises(SwarmtaiError, match=message):
+        build_config("sharing-ns-state-count", overrides)
+
+
+def test_weights_must_fit_the_behaviour() -> None:
+    config = build_config("sharing-ns-extra", ["search.behaviour_weights=[1, 2, 1, 0.5]"])
+    assert config.search.behaviour_weights == (1.0, 2.0, 1.0, 0.5)
+    with pytest.raises(SwarmtaiError, match="holds 2 weights; b_extra has 4"):
+        build_config("sharing-ns-extra", ["search.behaviour_weights=[1, 2]"])
+    with pytest.raises(SwarmtaiError, match="list of numbers"):
+        build_config("sharing-ns-extra", ['search.behaviour_weights=["a"]'])
+
+
+def test_average_state_windows_must_divide_the_samples() -> None:
+    with pytest.raises(SwarmtaiError, match="multiple of windows = 7"):
+        build_config("sharing-ns-average-state", ["search.behaviour_options={windows = 7}"])
+
+
+def test_rho_schedules_belong_to_scalarization() -> None:
+    with pytest.raises(SwarmtaiError, match=r"applies to search\.mode = scalarization"):
+        build_config("sharing-ns", ["search.rho_schedule=linear"])
+    with pytest.raises(SwarmtaiError, match="rho_schedule must be one of"):
+        build_config("sharing-scalarization", ["search.rho_schedule=cosine"])
+    linear = build_config("sharing-scalarization-linear").search
+    assert (linear.rho_start, linear.rho_end) == (1.0, 0.5)
+
+
+def test_generic_measures_are_rejected_by_name_on_no_task() -> None:
+    with pytest.raises(SwarmtaiError, match="state-count, average-state"):
+        build_config("sharing-ns", ["search.behaviour=cmcl"])
