@@ -714,9 +714,16 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         load_genome(best_path(run_dir, i))
     if checkpoint.archive_size > 0:
         stored = read_npz(run_dir / ARCHIVE)
-        from swarmtai.behaviours.values import from_arrays, n_rows
+        from swarmtai.behaviours import BEHAVIOURS
+        from swarmtai.behaviours.values import SparseCounts, from_arrays, n_rows
 
         values = from_arrays(stored, "behaviours")
+        if values is not None and BEHAVIOURS[config.search.behaviour].sparse != isinstance(
+            values, SparseCounts
+        ):
+            raise SwarmtaiError(
+                f"{run_dir / ARCHIVE} does not hold {config.search.behaviour} behaviours"
+            )
         rows = -1 if values is None else n_rows(values)
         if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")

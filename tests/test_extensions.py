@@ -9,10 +9,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as hs
 
 from swarmtai.behaviours.values import SparseCounts
 from swarmtai.cli import main
-from swarmtai.config import build_config
+from swarmtai.config import Config, build_config
 from swarmtai.errors import SwarmtaiError
 from swarmtai.runs import FAULT_ENV, load_run
 from tests.test_evolve import contents, swarmtai
@@ -132,3 +134,65 @@ def test_rho_schedules_belong_to_scalarization() -> None:
 def test_generic_measures_are_rejected_by_name_on_no_task() -> None:
     with pytest.raises(SwarmtaiError, match="state-count, average-state"):
         build_config("sharing-ns", ["search.behaviour=cmcl"])
+
+
+def test_a_resume_refuses_an_archive_of_another_form(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    args = ["--preset", "sharing-ns-state-count", "--generations", "3", "--population", "12"]
+    args += ["--trials", "2", "--quiet", "--set", "sim.steps=150", "--set", "run.post_trials=2"]
+    args += ["--set", "search.archive_probability=1.0"]
+    died = swarmtai("evolve", "--out", str(out), *args, env={FAULT_ENV: "1:record"})
+    assert died.returncode == -signal.SIGKILL
+    before = (out / "archive.npz").read_bytes()
+    np.savez(out / "archive.npz", behaviours=np.zeros((24, 2)), generation=np.zeros(24, int))
+    forged = (out / "archive.npz").read_bytes()
+    resumed = swarmtai("evolve", "--resume", str(out), "--quiet")
+    assert resumed.returncode == 2
+    assert resumed.stderr.strip().splitlines()[-1].startswith("error: ")
+    assert "does not hold state-count behaviours" in resumed.stderr
+    assert "Traceback" not in resumed.stderr
+    assert (out / "archive.npz").read_bytes() == forged != before  # nothing rewritten
+
+
+option_values = hs.one_of(
+    hs.integers(-5, 10**12),
+    hs.floats(allow_nan=True, allow_infinity=True),
+    hs.text(max_size=5),
+    hs.booleans(),
+    hs.lists(hs.integers(), max_size=2),
+)
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    behaviour=hs.sampled_from(["state-count", "average-state", "simple", "extra"]),
+    options=hs.dictionaries(
+        hs.sampled_from(["every", "bins", "cutoff", "distance", "windows", "x"]),
+        option_values,
+        max_size=3,
+    ),
+    weights=hs.lists(hs.floats(-2, 2), max_size=5),
+    scaling=hs.sampled_from(["none", "archive-spread", "other"]),
+)
+def test_any_behaviour_options_build_or_fail_in_one_line(
+    behaviour: str, options: dict, weights: list, scaling: str
+) -> None:
+    data = {
+        "run": {"task": "sharing"},
+        "search": {
+            "mode": "novelty",
+            "behaviour": behaviour,
+            "behaviour_options": options,
+            "behaviour_weights": weights,
+            "behaviour_scaling": scaling,
+        },
+    }
+    message = ""
+    try:
+        config = Config.from_dict(data)
+    except SwarmtaiError as exc:  # the only error a configuration may raise
+        message = str(exc)
+    if message:
+        assert "\n" not in message
+    else:
+        assert config.search.behaviour == behaviour
