@@ -4,6 +4,8 @@ options are one-line errors."""
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import signal
 from pathlib import Path
 
@@ -16,6 +18,7 @@ from swarmtai.behaviours.values import SparseCounts
 from swarmtai.cli import main
 from swarmtai.config import Config, build_config
 from swarmtai.errors import SwarmtaiError
+from swarmtai.evolve import GenerationData, evolve
 from swarmtai.runs import FAULT_ENV, load_run
 from tests.test_evolve import contents, swarmtai
 
@@ -59,32 +62,11 @@ def test_each_new_preset_runs(preset: str, tmp_path: Path, taichi_cpu: str) -> N
         assert values.shape[0] == 20
 
 
-@pytest.mark.parametrize(
-    ("preset", "extra"),
-    [
-        ("sharing-ns-state-count", ["--set", "sim.energy_max=60.0"]),
-        ("sharing-scalarization-adaptive", ["--set", "search.rho_patience=1"]),
-    ],
-)
-def test_a_killed_run_resumes_to_the_uninterrupted_one(
-    preset: str, extra: list[str], tmp_path: Path
-) -> None:
-    args = [
-        "--preset",
-        preset,
-        "--generations",
-        "4",
-        "--population",
-        "12",
-        "--trials",
-        "2",
-        "--set",
-        "sim.steps=150",
-        "--quiet",
-        "--set",
-        "run.post_trials=2",
-        *extra,
-    ]
+def test_a_killed_state_count_run_resumes_to_the_uninterrupted_one(tmp_path: Path) -> None:
+    """SIGKILLed between writing generation 2's archive (sparse counts) and its record."""
+    args = ["--preset", "sharing-ns-state-count", "--generations", "4", "--population", "12"]
+    args += ["--trials", "2", "--quiet", "--set", "sim.steps=150", "--set", "run.post_trials=2"]
+    args += ["--set", "sim.energy_max=60.0", "--set", "search.archive_probability=0.2"]
     whole, killed = tmp_path / "whole", tmp_path / "killed"
     assert swarmtai("evolve", "--out", str(whole), *args).returncode == 0
     died = swarmtai("evolve", "--out", str(killed), *args, env={FAULT_ENV: "2:record"})
@@ -92,6 +74,45 @@ def test_a_killed_run_resumes_to_the_uninterrupted_one(
     resumed = swarmtai("evolve", "--resume", str(killed), "--quiet")
     assert resumed.returncode == 0, resumed.stderr
     assert contents(killed) == contents(whole)
+
+
+class StopAt:
+    """An observer that interrupts the loop before generation ``at`` is written."""
+
+    wants_trajectories = False
+
+    def __init__(self, at: int) -> None:
+        self.at = at
+
+    def start(self, info: object) -> None:
+        pass
+
+    def generation(self, data: GenerationData) -> None:
+        if data.record["generation"] == self.at:
+            raise KeyboardInterrupt
+
+    def finish(self, summary: object) -> None:
+        pass
+
+
+def test_an_interrupted_adaptive_run_resumes_with_its_rho(tmp_path: Path, taichi_cpu: str) -> None:
+    """The adaptive schedule's state travels in the checkpoint: a run stopped after generation 2
+    and resumed is the uninterrupted run, file for file."""
+    overrides = ["sim.steps=150", "run.post_trials=2", "search.rho_patience=1"]
+    sizes = {"run.generations": 5, "neat.population": 12, "run.trials": 2}
+    config = build_config("sharing-scalarization-adaptive", overrides, sizes)
+    config = dataclasses.replace(config, log=dataclasses.replace(config.log, rerun=False))
+    whole, stopped = tmp_path / "whole", tmp_path / "stopped"
+    evolve(config, whole)
+    with pytest.raises(KeyboardInterrupt):
+        evolve(config, stopped, observers=[StopAt(3)])
+    checkpoint = json.loads((stopped / "checkpoint.json").read_text())
+    assert checkpoint["generation"] == 2
+    assert set(checkpoint["schedule"]) == {"rho", "best", "stalled"}
+    evolve(config, stopped, resume=True)
+    assert contents(stopped) == contents(whole)
+    final = json.loads((whole / "checkpoint.json").read_text())["schedule"]
+    assert 0.5 <= final["rho"] <= 1.0
 
 
 @pytest.mark.parametrize(

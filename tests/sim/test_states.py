@@ -102,11 +102,12 @@ def test_kernel_accumulators_equal_the_measure_from_the_full_trace(
     task_name: str, energy_max: float
 ) -> None:
     """Both accumulators at once, robots dying (sharing: energy for about 40 steps), worlds
-    settling, every layout of the Taichi kernel."""
+    settling, every layout of the Taichi kernel and both stores (NumPy arrays, and the Taichi
+    ndarrays a GPU keeps on the device)."""
     task, params, phenotypes, poses = small_batch(task_name, 120, energy_max)
     sampling = StateSampling(every=5, bins=3, windows=4)
-    for layout in ("world", "robot"):
-        sim = TaichiSimulator(task, params, layout=layout, states=sampling)
+    for layout, device in (("world", False), ("robot", False), ("robot", True)):
+        sim = TaichiSimulator(task, params, layout=layout, device_arrays=device, states=sampling)
         result = sim.run(phenotypes, poses, trace=True)
         assert result.trace is not None
         keys, windows = from_trace(
