@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import shutil
 import signal
 from pathlib import Path
 
@@ -62,15 +63,27 @@ def test_each_new_preset_runs(preset: str, tmp_path: Path, taichi_cpu: str) -> N
         assert values.shape[0] == 20
 
 
-def test_a_killed_state_count_run_resumes_to_the_uninterrupted_one(tmp_path: Path) -> None:
-    """SIGKILLed between writing generation 2's archive (sparse counts) and its record."""
-    args = ["--preset", "sharing-ns-state-count", "--generations", "4", "--population", "12"]
-    args += ["--trials", "2", "--quiet", "--set", "sim.steps=150", "--set", "run.post_trials=2"]
-    args += ["--set", "sim.energy_max=60.0", "--set", "search.archive_probability=0.2"]
-    whole, killed = tmp_path / "whole", tmp_path / "killed"
-    assert swarmtai("evolve", "--out", str(whole), *args).returncode == 0
-    died = swarmtai("evolve", "--out", str(killed), *args, env={FAULT_ENV: "2:record"})
+KILLED_ARGS = ["--preset", "sharing-ns-state-count", "--generations", "4", "--population", "12"]
+KILLED_ARGS += ["--trials", "2", "--quiet", "--set", "sim.steps=150", "--set", "run.post_trials=2"]
+KILLED_ARGS += ["--set", "sim.energy_max=60.0", "--set", "search.archive_probability=0.2"]
+
+
+@pytest.fixture(scope="module")
+def killed_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A state-count run SIGKILLed between writing generation 2's archive (sparse counts) and
+    its record (tests copy it before touching it)."""
+    out = tmp_path_factory.mktemp("killed") / "run"
+    died = swarmtai("evolve", "--out", str(out), *KILLED_ARGS, env={FAULT_ENV: "2:record"})
     assert died.returncode == -signal.SIGKILL
+    return out
+
+
+def test_a_killed_state_count_run_resumes_to_the_uninterrupted_one(
+    killed_run: Path, tmp_path: Path
+) -> None:
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    shutil.copytree(killed_run, killed)
+    assert swarmtai("evolve", "--out", str(whole), *KILLED_ARGS).returncode == 0
     resumed = swarmtai("evolve", "--resume", str(killed), "--quiet")
     assert resumed.returncode == 0, resumed.stderr
     assert contents(killed) == contents(whole)
@@ -157,13 +170,9 @@ def test_generic_measures_are_rejected_by_name_on_no_task() -> None:
         build_config("sharing-ns", ["search.behaviour=cmcl"])
 
 
-def test_a_resume_refuses_an_archive_of_another_form(tmp_path: Path) -> None:
+def test_a_resume_refuses_an_archive_of_another_form(killed_run: Path, tmp_path: Path) -> None:
     out = tmp_path / "run"
-    args = ["--preset", "sharing-ns-state-count", "--generations", "3", "--population", "12"]
-    args += ["--trials", "2", "--quiet", "--set", "sim.steps=150", "--set", "run.post_trials=2"]
-    args += ["--set", "search.archive_probability=1.0"]
-    died = swarmtai("evolve", "--out", str(out), *args, env={FAULT_ENV: "1:record"})
-    assert died.returncode == -signal.SIGKILL
+    shutil.copytree(killed_run, out)
     before = (out / "archive.npz").read_bytes()
     np.savez(out / "archive.npz", behaviours=np.zeros((24, 2)), generation=np.zeros(24, int))
     forged = (out / "archive.npz").read_bytes()
