@@ -327,6 +327,7 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         if not measure.stored:  # a measure of its own accumulators, computed for this run only
             behaviours[s.behaviour] = measure.describe(task, ev.result, config.sim, options)
         lap("simulation")
+        rho = scorer.rho_of(g) if s.mode == "scalarization" else None  # before it adapts
         scores = scorer.score(ev.fitness, behaviours[s.behaviour], g, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
@@ -348,6 +349,7 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
             "post_fitness": post,
             "best_so_far": best_so_far,
             "mc": scorer.mc if s.mode == "pmcns" else None,
+            "rho": rho,
             "archive_size": scorer.state()["archive_size"],
             "species": report.species,
             "best_complexity": int(complexity[best]),

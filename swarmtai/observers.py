@@ -115,6 +115,7 @@ class RerunObserver:
             ("post_fitness", "fitness/post"),
             ("best_so_far", "fitness/best_so_far"),
             ("mc", "fitness/mc"),
+            ("rho", "search/rho"),
             ("archive_size", "search/archive_size"),
             ("species", "search/species"),
         ):

@@ -61,6 +61,13 @@ def test_each_new_preset_runs(preset: str, tmp_path: Path, taichi_cpu: str) -> N
         assert np.all(np.abs(values) <= 1.0)
     else:
         assert values.shape[0] == 20
+    rhos = [r["rho"] for r in run.records]
+    if preset == "sharing-scalarization-linear":
+        assert rhos == [1.0, 0.5]  # the ramp's two ends over 2 generations
+    elif preset == "sharing-scalarization-adaptive":
+        assert rhos[0] == 0.75
+    elif preset.startswith(("aggregation", "sharing-ns")):
+        assert rhos == [None, None]
 
 
 KILLED_ARGS = ["--preset", "sharing-ns-state-count", "--generations", "4", "--population", "12"]
