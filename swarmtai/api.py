@@ -13,6 +13,9 @@
   :func:`a12` and :func:`a12_interval` (Vargha-Delaney effect sizes);
 - genomes: :func:`load_genome`, :func:`save_genome`, :func:`load_population`, :class:`Genome`;
 - tasks: :func:`get_task`, :data:`TASKS`;
+- behaviour measures: :data:`BEHAVIOURS` (the registry: each measure's options, values and
+  distance), :class:`SparseCounts` (a state count's values; ``Run.behaviour_values`` and
+  ``Run.archive_behaviours`` read them from a run);
 - :func:`projection`, the fixed projection the rerun recording draws long behaviours with.
 
 Importing it starts nothing (no Taichi, no rerun): the simulator is initialised only when a
@@ -29,6 +32,8 @@ from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import best_so_far, compare_methods, highest_fitness, mann_whitney
 from swarmtai.analysis.report import markdown_table, task_tables
 from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
+from swarmtai.behaviours import BEHAVIOURS
+from swarmtai.behaviours.values import SparseCounts
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome, load_population, save_genome
 from swarmtai.observers import projection
@@ -36,11 +41,13 @@ from swarmtai.runs import Run, load_run
 from swarmtai.tasks import TASKS, get_task
 
 __all__ = [
+    "BEHAVIOURS",
     "TASKS",
     "BehaviourMap",
     "Genome",
     "Run",
     "RunSet",
+    "SparseCounts",
     "a12",
     "a12_interval",
     "best_so_far",

@@ -338,6 +338,14 @@ class Run:
             )
         return np.stack([p[f"behaviour_{name}"] for p in pops])
 
+    def archive_behaviours(self) -> Any:
+        """The novelty archive's behaviours: (A, D) vectors or
+        :class:`~swarmtai.behaviours.values.SparseCounts` (empty without novelty)."""
+        from swarmtai.behaviours.values import from_arrays
+
+        values = from_arrays(self.archive, "behaviours")
+        return np.zeros((0, 0)) if values is None else values
+
     def behaviour_values(self, name: str, generation: int) -> Any:
         """Behaviour ``name`` of one generation's individuals: (P, D) vectors or
         :class:`~swarmtai.behaviours.values.SparseCounts` (None: not stored)."""

@@ -54,7 +54,7 @@ def test_each_new_preset_runs(preset: str, tmp_path: Path, taichi_cpu: str) -> N
         assert len(values) == 20
         # every genome keeps the states of at least 5 % of its 30 samples
         assert np.all(values.counts >= 0.05 * 30 - 1e-12)
-        assert len(run.archive["generation"]) == run.records[-1]["archive_size"]
+        assert len(run.archive_behaviours()) == run.records[-1]["archive_size"]
     elif behaviour == "average-state":
         width = 12 if preset.startswith("aggregation") else 17
         assert values.shape == (20, 10 * width)
