@@ -34,6 +34,12 @@ def test_the_studies() -> None:
     size = STUDIES["paper-size"]
     assert size.presets == ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl")
     assert (size.seeds, size.overrides) == (5, ())
+    extensions = STUDIES["extensions"]
+    assert extensions.claims == "extensions"
+    assert extensions.seeds == 6
+    assert {"aggregation-ns-cmcl", "sharing-ns", "sharing-scalarization"} < set(extensions.presets)
+    assert len(extensions.presets) == 11
+    assert select("extensions", seeds=2).claims == "extensions"  # select keeps the claims file
     assert select("quick", seeds=2).seeds == 2
     assert select("quick", presets=["sharing-fit"]).presets == ("sharing-fit",)
     with pytest.raises(SwarmtaiError, match="unknown study"):
@@ -94,3 +100,27 @@ def test_a_report_written_before_the_marker_is_recognised(tmp_path: Path) -> Non
     with pytest.raises(SwarmtaiError, match="no swarmtai report wrote"):
         prepare_report_dir(mixed)
     assert sorted(p.name for p in mixed.iterdir()) == ["report.md", "thesis.tex"]
+
+
+def test_the_extension_study_is_checked_against_its_own_claims(tmp_path: Path) -> None:
+    from swarmtai.analysis.collection import method_label
+    from swarmtai.config import build_config
+
+    labels = {
+        preset: method_label(build_config(preset).to_dict())
+        for preset in STUDIES["extensions"].presets
+    }
+    assert labels["sharing-ns-extra-scaled"] == "NS-extra-scaled"
+    assert labels["sharing-scalarization-linear"] == "Scal-simple-linear"
+    assert labels["aggregation-ns-state-count"] == "NS-state-count"
+    pairs = {(preset.split("-")[0], label) for preset, label in labels.items()}
+    assert len(pairs) == 11  # every configuration its own method in its task
+    study = Study(
+        "tiny", "one smoke run", ("tiny-sharing",), 1, ("run.generations=1",), claims="extensions"
+    )
+    result = reproduce(study, tmp_path / "study", command="test")
+    text = (tmp_path / "study" / "report" / "extensions-comparison.md").read_text()
+    assert text.startswith("# Beyond the paper")
+    assert "GECCO 2013" in text
+    assert not (tmp_path / "study" / "report" / "paper-comparison.md").exists()
+    assert result["verdicts"]["claims"]["not testable"] == 7  # none of its methods ran
