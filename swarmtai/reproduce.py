@@ -85,7 +85,7 @@ EXTENSION_SIZE = (
     "run.trials=5",
     "run.post_trials=20",
 )
-"""The extension study's size per run: 11 configurations x 6 seeds in about 1.5 hours on a
+"""The extension study's size per run: 11 configurations x 8 seeds in about 1.5 hours on a
 2-core CPU (docs/extensions.md)."""
 
 STUDIES = {
@@ -140,12 +140,12 @@ STUDIES = {
         "beyond the paper (its §7): the generic behaviour measures (combined state count, "
         "sampled average state; Gomes & Christensen, GECCO 2013) against the task-specific "
         "b_cmcl and b_simple on both tasks, b_extra against b_extra scaled, and constant "
-        "against linear and adaptive scalarization on sharing; 6 seeds each, 60 generations, "
+        "against linear and adaptive scalarization on sharing; 8 seeds each, 60 generations, "
         "population 100, 5 trials of the paper's 2500 steps, 20 post-evaluation trials",
         EXTENSION_PRESETS,
-        6,
+        8,
         EXTENSION_SIZE,
-        summary="the generic measures, b_extra scaled and dynamic rho, 6 seeds each",
+        summary="the generic measures, b_extra scaled and dynamic rho, 8 seeds each",
         claims="extensions",
     ),
 }

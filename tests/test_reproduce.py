@@ -36,7 +36,7 @@ def test_the_studies() -> None:
     assert (size.seeds, size.overrides) == (5, ())
     extensions = STUDIES["extensions"]
     assert extensions.claims == "extensions"
-    assert extensions.seeds == 6
+    assert extensions.seeds == 8
     assert {"aggregation-ns-cmcl", "sharing-ns", "sharing-scalarization"} < set(extensions.presets)
     assert len(extensions.presets) == 11
     assert select("extensions", seeds=2).claims == "extensions"  # select keeps the claims file
