@@ -671,7 +671,10 @@ def comparison_markdown(
     lines += ["| | " + " | ".join(VERDICTS) + " |", "|---" * (len(VERDICTS) + 1) + "|"]
     titles = {"values": "numbers", "tables": "table cells (Tables 1-3)", "claims": "claims"}
     for name, count in counts.items():
-        lines.append(f"| {titles[name]} | " + " | ".join(str(count[v]) for v in VERDICTS) + " |")
+        if checks[name]:  # a group the claims file has
+            lines.append(
+                f"| {titles[name]} | " + " | ".join(str(count[v]) for v in VERDICTS) + " |"
+            )
     total = verdict_counts(everything)
     lines.append("| **all** | " + " | ".join(str(total[v]) for v in VERDICTS) + " |")
     lines += ["", VERDICT_TEXT, "", "## Claims", ""]
@@ -687,11 +690,13 @@ def comparison_markdown(
             f"{_cell(c.test)} | {_p(c.p_value)} | {_effect(c)} | {_p(c.smallest_p)} | "
             f"{'' if c.power is None else f'{c.power:.0%}'} | {_cell(verdict)} |"
         )
-    lines += ["", "## Numbers", "", "| entry | source | the paper | ours | verdict |"]
-    lines.append("|---|---|---|---|---|")
-    for c in checks.get("values", []):
-        lines.append(
-            f"| {_cell(c.text)} | {c.source} | {c.paper} | {_cell(c.ours)} | {c.verdict} |"
-        )
-    lines += _tables_markdown(checks.get("tables", []), notes or {})
+    if checks.get("values"):  # a claims file of claims only (the extensions') has none
+        lines += ["", "## Numbers", "", "| entry | source | the paper | ours | verdict |"]
+        lines.append("|---|---|---|---|---|")
+        for c in checks["values"]:
+            lines.append(
+                f"| {_cell(c.text)} | {c.source} | {c.paper} | {_cell(c.ours)} | {c.verdict} |"
+            )
+    if checks.get("tables"):
+        lines += _tables_markdown(checks["tables"], notes or {})
     return "\n".join(lines) + "\n"

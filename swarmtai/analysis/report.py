@@ -27,6 +27,8 @@ from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -317,18 +319,24 @@ def write_report(
         tables = task_tables(runs, task)
         titles = dict(TITLES)
         n_runs = ", ".join(f"{m} {len(rs)}" for m, rs in groups.items())
-        figures: dict[str, tuple[Any, str]] = {
+        # each figure is drawn only when it is saved (then closed): a study of many methods
+        # would otherwise hold dozens of figures open at once
+        figures: dict[str, tuple[Callable[[], Any], str]] = {
             f"{task}-fitness.png": (
-                plots.fitness_trajectories(
-                    groups, f"{task}: best so far, post-evaluated (runs; mean ± s.e.)"
+                partial(
+                    plots.fitness_trajectories,
+                    groups,
+                    f"{task}: best so far, post-evaluated (runs; mean ± s.e.)",
                 ),
                 "Best fitness so far per generation, post-evaluated: one thin line per run, "
                 f"the method's mean ± standard error as the band ({n_runs} runs). Higher is "
                 "better; a band rising earlier found good controllers sooner.",
             ),
             f"{task}-boxplot.png": (
-                plots.highest_fitness_boxplot(
-                    groups, f"{task}: highest post-evaluated fitness per run"
+                partial(
+                    plots.highest_fitness_boxplot,
+                    groups,
+                    f"{task}: highest post-evaluated fitness per run",
                 ),
                 "Each run's highest post-evaluated fitness (one point per run) with the "
                 "method's median and quartiles: the spread shows how often a method succeeds.",
@@ -337,8 +345,10 @@ def write_report(
         curves = generation_tests(runs)
         if curves:
             figures[f"{task}-mann-whitney-generations.png"] = (
-                plots.pvalue_curves(
-                    curves, f"{task}: per-generation Mann-Whitney tests of the best so far"
+                partial(
+                    plots.pvalue_curves,
+                    curves,
+                    f"{task}: per-generation Mann-Whitney tests of the best so far",
                 ),
                 "Two-sided Mann-Whitney p-value of the best fitness so far, per generation, for "
                 "each pair of methods (log scale): below the dashed p = 0.05 and 0.01 lines the "
@@ -364,8 +374,13 @@ def write_report(
             )
             for method in groups:
                 figures[f"{task}-som-{name}-{method}.png"] = (
-                    plots.som_map(
-                        som, shares[method], f"{task}, b_{name}: {method}", behaviour=name, vmax=top
+                    partial(
+                        plots.som_map,
+                        som,
+                        shares[method],
+                        f"{task}, b_{name}: {method}",
+                        behaviour=name,
+                        vmax=top,
                     ),
                     f"{method}'s share of all individuals it evaluated in each region of one "
                     f"Kohonen map of b_{name}, trained on every method's behaviours (as the "
@@ -379,15 +394,22 @@ def write_report(
             peak = max(float(h[0].max()) for h in histograms.values())
             for method, (counts, xe, ye) in histograms.items():
                 figures[f"{task}-exploration-{method}.png"] = (
-                    plots.exploration_map(
-                        counts, xe, ye, f"Explored b_{name}: {method}", across, up, peak=peak
+                    partial(
+                        plots.exploration_map,
+                        counts,
+                        xe,
+                        ye,
+                        f"Explored b_{name}: {method}",
+                        across,
+                        up,
+                        peak=peak,
                     ),
                     f"Where {method}'s evaluated individuals fall in b_{name} ({across} across, "
                     f"{up} up; paper Fig. 8 and 10), log-scaled counts on one scale for every "
                     "method: a wider grey area is a wider exploration.",
                 )
-        for filename, (fig, caption) in figures.items():
-            _save(fig, out / filename)
+        for filename, (draw, caption) in figures.items():
+            _save(draw(), out / filename)
             written.append(out / filename)
             markdown += [f"![{filename}]({filename})", "", f"*{caption}*", ""]
         for key, rows in tables.items():
