@@ -30,6 +30,15 @@ ARCH = click.option(
     help="Taichi backend.",
 )
 
+ONLY_TASKS = click.option(
+    "--task",
+    "tasks",
+    multiple=True,
+    type=click.Choice(list(TASKS)),
+    help="Only these tasks (default both).",
+)
+"""A benchmark's choice of the registered tasks it measures."""
+
 
 PLACEMENT_SEED = click.option(
     "--seed",
@@ -565,13 +574,7 @@ def bench() -> None:
     show_default=True,
     help="Timed runs of each Taichi batch; the median counts.",
 )
-@click.option(
-    "--task",
-    "tasks",
-    multiple=True,
-    type=click.Choice(list(TASKS)),
-    help="Only these tasks (default both).",
-)
+@ONLY_TASKS
 @click.option(
     "--population",
     "population_path",
@@ -636,25 +639,29 @@ def bench_scaling_command(steps: int, task_name: str, as_json: bool, arch: str) 
 
 
 @bench.command("behaviours")
-@click.option(
-    "--task",
-    "tasks",
-    multiple=True,
-    type=click.Choice(list(TASKS)),
-    help="Only these tasks (default both).",
-)
+@ONLY_TASKS
 @click.option("--repeats", type=click.IntRange(min=1), default=2, show_default=True)
+@click.option(
+    "--benchmarks",
+    type=click.Path(path_type=Path),
+    default=Path("benchmarks"),
+    show_default=True,
+    help="The folder of the committed evolved populations, TASK-evolved.json.gz (the "
+    "repository's benchmarks/).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
 def bench_behaviours_command(
-    tasks: tuple[str, ...], repeats: int, as_json: bool, arch: str
+    tasks: tuple[str, ...], repeats: int, benchmarks: Path, as_json: bool, arch: str
 ) -> None:
     """What each behaviour measure costs a paper-size generation of the committed evolved
     populations (benchmarks/), against the task's paper measure: simulation, the measure's
     own computation, and novelty against a 1600-row archive."""
     from swarmtai.bench_behaviours import bench_behaviours, format_behaviours
 
-    result = bench_behaviours(arch=arch, tasks=tasks or tuple(TASKS), repeats=repeats)
+    result = bench_behaviours(
+        arch=arch, tasks=tasks or tuple(TASKS), repeats=repeats, benchmarks=benchmarks
+    )
     click.echo(json.dumps(result) if as_json else format_behaviours(result))
 
 
