@@ -102,7 +102,7 @@ def test_a_report_written_before_the_marker_is_recognised(tmp_path: Path) -> Non
     assert sorted(p.name for p in mixed.iterdir()) == ["report.md", "thesis.tex"]
 
 
-def test_the_extension_study_is_checked_against_its_own_claims(tmp_path: Path) -> None:
+def test_the_extension_study_is_checked_against_its_own_claims() -> None:
     from swarmtai.analysis.collection import method_label
     from swarmtai.config import build_config
 
@@ -115,12 +115,17 @@ def test_the_extension_study_is_checked_against_its_own_claims(tmp_path: Path) -
     assert labels["aggregation-ns-state-count"] == "NS-state-count"
     pairs = {(preset.split("-")[0], label) for preset, label in labels.items()}
     assert len(pairs) == 11  # every configuration its own method in its task
-    study = Study(
-        "tiny", "one smoke run", ("tiny-sharing",), 1, ("run.generations=1",), claims="extensions"
-    )
-    result = reproduce(study, tmp_path / "study", command="test")
-    text = (tmp_path / "study" / "report" / "extensions-comparison.md").read_text()
+    # the claims file reproduce reads for the study, and what it writes (without runs: every
+    # claim not testable; test_reproduce_resumes_without_redoing_finished_runs runs the sweep)
+    from swarmtai.analysis.collection import RunSet
+    from swarmtai.analysis.comparison import compare, comparison_markdown
+    from swarmtai.analysis.paper import PAPER, load_paper
+
+    claims = load_paper(PAPER.with_name(f"{STUDIES['extensions'].claims}.toml"))
+    assert (len(claims.claims), len(claims.values), len(claims.tables)) == (7, 0, 0)
+    checks = compare(claims, {"sharing": RunSet(), "aggregation": RunSet()})
+    assert [c.verdict for c in checks["claims"]] == ["not testable"] * 7
+    text = comparison_markdown(checks, ["Command: `test`"], title="Beyond the paper")
     assert text.startswith("# Beyond the paper")
     assert "GECCO 2013" in text
-    assert not (tmp_path / "study" / "report" / "paper-comparison.md").exists()
-    assert result["verdicts"]["claims"]["not testable"] == 7  # none of its methods ran
+    assert "## Numbers" not in text  # a claims-only file has no empty sections
