@@ -33,7 +33,6 @@ from typing import Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.values import from_arrays, to_arrays
 from swarmtai.config import Config
 from swarmtai.errors import SwarmtaiError
@@ -259,16 +258,15 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
     seed = config.run.seed
     task = get_task(config.run.task, config.run.robots)
     s = config.search
-    measure = BEHAVIOURS[s.behaviour]
-    options = measure.options(s.behaviour_options)
-    sampling = measure.sampling(options)  # the kernel's state accumulators it needs
-    simulator = TaichiSimulator(task, config.sim, arch=arch, states=sampling)  # bad --arch fails
+    scorer = Scorer.from_config(s, config.run.generations)
+    measure, options = scorer.measure, scorer.options  # the run's behaviour measure
+    states = measure.sampling(options)  # the kernel's state accumulators it needs
+    simulator = TaichiSimulator(task, config.sim, arch=arch, states=states)  # bad --arch fails
     names = run_behaviours(config)
     if checkpoint is None:
         write_config(run_dir, config)
     start = run.start
     discard_after(run_dir, start - 1)
-    scorer = Scorer.from_config(s, config.run.generations)
     if checkpoint is None:
         population = Population(task.n_inputs, task.n_outputs, config.neat, seed_rng(seed, 0))
         scoring_rng = seed_rng(seed, 1)

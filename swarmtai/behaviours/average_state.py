@@ -22,7 +22,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial.distance import cdist
 
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import Values
@@ -90,6 +89,8 @@ class AverageState(Behaviour):
 
     def distances(self, queries: Values, points: Values, options: Any) -> npt.NDArray[np.float64]:
         """``sum |a - b| / (2 L)``."""
+        from scipy.spatial.distance import cdist  # ~0.6 s import: lazily
+
         q = np.asarray(queries, np.float64)
         d = cdist(q, np.asarray(points, np.float64), metric="cityblock")
         return np.asarray(d / (2.0 * q.shape[1]), np.float64)

@@ -12,7 +12,6 @@ from typing import Any, ClassVar
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial.distance import cdist
 
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import Values
@@ -46,6 +45,8 @@ class TaskBehaviour(Behaviour):
 
     def distances(self, queries: Values, points: Values, options: Any) -> npt.NDArray[np.float64]:
         """The Euclidean distance (Eq. 1)."""
+        from scipy.spatial.distance import cdist  # ~0.6 s import: lazily
+
         return np.asarray(cdist(np.asarray(queries), np.asarray(points)), np.float64)
 
 

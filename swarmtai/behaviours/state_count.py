@@ -21,11 +21,10 @@ the author's own later code records; the distance Bray-Curtis.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 import numpy.typing as npt
-import scipy.sparse as sp
 
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import SparseCounts, Values
@@ -33,6 +32,9 @@ from swarmtai.errors import SwarmtaiError
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
 from swarmtai.sim.states import MAX_BINS, StateSampling
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 DISTANCES = ("bray-curtis", "euclidean")
 
@@ -90,6 +92,8 @@ def count_states(keys: npt.NDArray[np.int64], cutoff: float) -> SparseCounts:
 
 def _matrices(a: SparseCounts, b: SparseCounts) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Both counts as CSR matrices over the columns of the states either holds."""
+    import scipy.sparse as sp  # imported when distances are first taken, not at start-up
+
     columns, inverse = np.unique(np.concatenate([a.keys, b.keys]), return_inverse=True)
     width = max(columns.size, 1)
 
