@@ -183,6 +183,7 @@ class TaichiSimulator:
         self._launch_steps = launch_steps
         self._every_step = int(not held_steps)
         self.states = states
+        self._state_buffers: dict[str, Any] = {}
         self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
@@ -344,9 +345,9 @@ class TaichiSimulator:
                 f"not {n_e} ({steps} steps, one sample every {states.every})"
             )
         keys_on, windows_on = self.states is not None and states.bins, states.windows
-        make = _device_zeros if self.device else np.zeros
-        keys = make((worlds, n_e, robots) if keys_on else (1, 1, 1), np.int64)
-        windows = make(
+        keys = self._state_buffer("keys", (worlds, n_e, robots) if keys_on else (1, 1, 1), np.int64)
+        windows = self._state_buffer(
+            "windows",
             (worlds, states.windows, vector_size(self.spec)) if windows_on else (1, 1, 1),
             np.float64,
         )
@@ -372,6 +373,18 @@ class TaichiSimulator:
             "keys": read(keys, keys_on),
             "windows": read(windows, windows_on),
         }
+
+    def _state_buffer(self, name: str, shape: tuple[int, ...], dtype: Any) -> Any:
+        """A state accumulator of at least ``shape[0]`` worlds, kept between batches and grown
+        geometrically like the other buffers (the kernel writes every key of a batch's worlds
+        and zeroes their windows at the start, so a reused buffer needs no clearing)."""
+        cache = self._state_buffers
+        have = cache.get(name)
+        if have is None or tuple(have.shape[1:]) != shape[1:] or have.shape[0] < shape[0]:
+            worlds = shape[0] if have is None else _grow(have.shape[0], shape[0])
+            make = _device_zeros if self.device else np.zeros
+            have = cache[name] = make((worlds, *shape[1:]), dtype)
+        return have
 
     def _trace_arrays(self, worlds: int, steps: int, robots: int, trace: bool) -> dict[str, Any]:
         """Fresh trace arrays (1-element stand-ins when not tracing, made once in __init__);
