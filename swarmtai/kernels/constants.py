@@ -10,6 +10,7 @@ from collections import namedtuple
 import taichi as ti
 
 import swarmtai.sim.layout as layout
+from swarmtai.kernels.network import lanes_for
 from swarmtai.kernels.rings import ring_of
 from swarmtai.kernels.state import element, variable
 from swarmtai.sim.layout import SECTORS
@@ -126,7 +127,7 @@ def kernel_constants(params, ints, n_robots, grid, swarm, states):
     n_obs, n_rob, n_sta = values["n_obs_rays"], values["n_rob_rays"], values["n_sta_rays"]
     derived = {
         "n_robots": n_robots,
-        "lanes": n_robots,  # a world's robots side by side in every node slot
+        "lanes": variable(lanes_for(n_robots)),  # a world's robots side by side in every slot
         "grid": grid,
         "swarm": swarm,
         "states": states,
@@ -159,7 +160,7 @@ def kernel_constants(params, ints, n_robots, grid, swarm, states):
         "wall_slide": f("wall_slide"),
         "robot_slide": f("robot_slide"),
         "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
-        "partial_stride": values["node_stride"] // 2 * n_robots,
+        "partial_stride": values["node_stride"] // 2 * lanes_for(n_robots),
         "obs_ring": ring_of(0, n_obs, rad),
         "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
         "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),

@@ -22,6 +22,7 @@ import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
 from swarmtai.kernels.constants import SCALARS, STOP, kernel_constants
+from swarmtai.kernels.network import LANES, LaneVector, lanes_for
 from swarmtai.kernels.state import LOCAL_ROBOTS, array_state
 from swarmtai.kernels.world import control, finish_step, run_world, start
 
@@ -98,8 +99,8 @@ def run_step(
     pose: ND(dtype=f32, ndim=3),
     robot_energy: ND(dtype=f64, ndim=2),
     death: ND(dtype=i32, ndim=2),
-    values: ND(dtype=f32, ndim=1),
-    partial: ND(dtype=f32, ndim=1),
+    values: ND(dtype=LaneVector, ndim=1),
+    partial: ND(dtype=LaneVector, ndim=1),
     scratch: ND(dtype=f32, ndim=3),
     world: ND(dtype=f64, ndim=2),
     grid_start: ND(dtype=i32, ndim=2),
@@ -187,6 +188,7 @@ def run_step(
 __all__ = [
     "ARGUMENTS",
     "COLLIDE",
+    "LANES",
     "LOCAL_ROBOTS",
     "SCALARS",
     "SETTLE",
@@ -194,5 +196,6 @@ __all__ = [
     "THINK",
     "WORLD",
     "WORLD_ARRAYS",
+    "lanes_for",
     "run_step",
 ]

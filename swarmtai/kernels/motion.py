@@ -11,7 +11,7 @@ import taichi as ti
 import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
-from swarmtai.kernels.network import robot_values
+from swarmtai.kernels.network import robot_values, value
 from swarmtai.sim.layout import STOP_THRESHOLD
 
 f32, i32 = ti.f32, ti.i32
@@ -26,9 +26,9 @@ def actuate(A: ti.template(), C: ti.template(), me: i32, cur: i32):
     vl = ti.cast(0.0, f32)
     vr = ti.cast(0.0, f32)
     out = me + cur * C.lanes  # output o's value: out + 2 (n_inputs + o) lanes
-    if A.values[out + 2 * (C.n_inputs + 2) * C.lanes] <= STOP_THRESHOLD:
-        vl = wheel_speed(A.values[out + 2 * C.n_inputs * C.lanes], C.vmax)
-        vr = wheel_speed(A.values[out + 2 * (C.n_inputs + 1) * C.lanes], C.vmax)
+    if value(A, out + 2 * (C.n_inputs + 2) * C.lanes) <= STOP_THRESHOLD:
+        vl = wheel_speed(value(A, out + 2 * C.n_inputs * C.lanes), C.vmax)
+        vr = wheel_speed(value(A, out + 2 * (C.n_inputs + 1) * C.lanes), C.vmax)
     return vl, vr
 
 
@@ -79,11 +79,11 @@ def act(
         vr = right
         if ti.static(trace):
             for i in range(C.n_inputs + N_OUT):
-                value = A.values[me + (2 * i + cur) * C.lanes]
+                x = value(A, me + (2 * i + cur) * C.lanes)
                 if i < C.n_inputs:
-                    A.tr_in[w, t, r, i] = value
+                    A.tr_in[w, t, r, i] = x
                 else:
-                    A.tr_out[w, t, r, i - C.n_inputs] = value
+                    A.tr_out[w, t, r, i - C.n_inputs] = x
     propose_move(C, S, r, S.x[r], S.y[r], S.th[r], S.cos[r], S.sin[r], vl, vr)
 
 

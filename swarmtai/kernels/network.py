@@ -2,13 +2,21 @@
 §2; docs/evolution.md: ``act(k (b + sum w x))`` with steepness k; recurrent links read the
 previous step).
 
-Node values are flat. Node ``i`` has two slots, ``k = 2 i + parity`` (parity = step % 2): this
-step's and the previous step's. In each slot a world's robots lie side by side
-(:func:`robot_values`), so one genome's network runs for a whole swarm at once
-(:func:`evaluate_swarm`). A link's code ``2 src + recurrent`` selects its source's slot by
-``code ^ parity``: this step's value for a forward link, the previous step's for a recurrent one
-(one XOR instead of a branch per link; get it wrong and every agreement test with the reference
-fails, tests/sim/test_agreement.py).
+Node values are addressed flat. Node ``i`` has two slots, ``k = 2 i + parity`` (parity = step % 2):
+this step's and the previous step's. In each slot a world's robots lie side by side
+(:func:`robot_values`), in ``lanes`` places (the swarm's size rounded up to :data:`LANES`), and
+the array stores them as vectors of :data:`LANES` floats: flat place ``i`` is component
+``i % LANES`` of vector ``i // LANES`` (:func:`value`, :func:`set_value`). So in a swarm of up
+to LANES robots a slot is one vector, and one genome's network runs for the whole swarm as
+vector arithmetic (:func:`evaluate_swarm`: one load, multiply and add per link for all robots).
+A link's code ``2 src + recurrent`` selects its source's slot by ``code ^ parity``: this step's
+value for a forward link, the previous step's for a recurrent one (one XOR instead of a branch
+per link; get it wrong and every agreement test with the reference fails,
+tests/sim/test_agreement.py).
+
+Every path adds a node's links one by one in link order, and Taichi runs without fast-math
+(:mod:`swarmtai.sim.backend`), so no compiler may reorder a sum: the swarm's vector sums and a
+lone robot's scalar sums give the same floats (tests/sim/test_layouts.py).
 
 Sensor steps compute every node (:func:`evaluate`, :func:`evaluate_swarm`); the held steps in
 between compute only the nodes that move and copy the others (:func:`evaluate_held`,
@@ -23,13 +31,37 @@ from swarmtai.kernels.activation import squash
 
 f32, i32 = ti.f32, ti.i32
 
+LANE_BITS = 3
+LANES = 1 << LANE_BITS
+"""Floats per stored vector of node values (8: one AVX register of float32). A world's slot
+holds ``lanes`` places, the swarm's size rounded up to a multiple of LANES."""
+LaneVector = ti.types.vector(LANES, f32)
+
+
+def lanes_for(n_robots):
+    """The places of a world's slot: ``n_robots`` rounded up to a multiple of :data:`LANES`
+    (plain Python or a Taichi expression)."""
+    return (n_robots + LANES - 1) // LANES * LANES
+
+
+@ti.func
+def value(A: ti.template(), i: i32) -> f32:
+    """Node value at flat place ``i`` (see the module docstring)."""
+    return A.values[i >> LANE_BITS][i & (LANES - 1)]
+
+
+@ti.func
+def set_value(A: ti.template(), i: i32, x: f32):
+    """Set the node value at flat place ``i``."""
+    A.values[i >> LANE_BITS][i & (LANES - 1)] = x
+
 
 @ti.func
 def robot_values(C: ti.template(), w: i32, r: i32) -> i32:
     """Where robot ``r`` of world ``w`` keeps its node values: slot ``k`` (node ``k // 2``, parity
-    ``k % 2``) at ``robot_values + k * lanes``. A world's robots lie side by side in every
-    slot (``lanes``: the swarm's size), so one genome's network can run for the whole swarm at
-    once (:func:`evaluate_swarm`)."""
+    ``k % 2``) at flat place ``robot_values + k * lanes``. A world's robots lie side by side in
+    every slot, so one genome's network can run for the whole swarm at once
+    (:func:`evaluate_swarm`)."""
     return w * C.node_stride * C.lanes + r
 
 
@@ -45,8 +77,8 @@ def set_input(A: ti.template(), C: ti.template(), me: i32, i: i32, reading: f32)
     """Write input ``i``'s reading into both of its slots, this step's and the other one: until
     the next sensor update every input holds its last reading (the original code's 5 Hz
     sensors), and the steps in between, whichever parity, find it in place."""
-    A.values[me + 2 * i * C.lanes] = reading
-    A.values[me + (2 * i + 1) * C.lanes] = reading
+    set_value(A, me + 2 * i * C.lanes, reading)
+    set_value(A, me + (2 * i + 1) * C.lanes, reading)
 
 
 @ti.func
@@ -54,7 +86,7 @@ def link_sum(A: ti.template(), C: ti.template(), me: i32, cur: i32, start: f32, 
     """``start`` plus links ``q0 .. q1 - 1`` of one robot (``me``), in order."""
     total = start
     for q in range(q0, q1):
-        total = total + A.conn_w[q] * A.values[me + (A.conn_code[q] ^ cur) * C.lanes]
+        total = total + A.conn_w[q] * value(A, me + (A.conn_code[q] ^ cur) * C.lanes)
     return total
 
 
@@ -68,9 +100,10 @@ def evaluate(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, cur: 
         node = A.order[e]
         total = link_sum(A, C, me, cur, A.bias[e], A.conn_start[e], A.conn_split[e])
         if A.moving[e]:
-            A.partial[mp + node * C.lanes] = total
+            place = mp + node * C.lanes
+            A.partial[place >> LANE_BITS][place & (LANES - 1)] = total
         total = link_sum(A, C, me, cur, total, A.conn_split[e], A.conn_start[e + 1])
-        A.values[me + (2 * node + cur) * C.lanes] = squash(A.act[e], A.steep[e] * total)
+        set_value(A, me + (2 * node + cur) * C.lanes, squash(A.act[e], A.steep[e] * total))
 
 
 @ti.func
@@ -81,82 +114,72 @@ def evaluate_held(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, 
         node = A.order[e]
         slot = me + 2 * node * C.lanes
         if A.moving[e]:
-            start = A.partial[mp + node * C.lanes]
+            place = mp + node * C.lanes
+            start = A.partial[place >> LANE_BITS][place & (LANES - 1)]
             total = link_sum(A, C, me, cur, start, A.conn_split[e], A.conn_start[e + 1])
-            A.values[slot + cur * C.lanes] = squash(A.act[e], A.steep[e] * total)
+            set_value(A, slot + cur * C.lanes, squash(A.act[e], A.steep[e] * total))
         else:
-            A.values[slot + cur * C.lanes] = A.values[slot + (1 - cur) * C.lanes]
+            set_value(A, slot + cur * C.lanes, value(A, slot + (1 - cur) * C.lanes))
 
 
 @ti.func
-def swarm_link_sum(
-    A: ti.template(), C: ti.template(), me: i32, cur: i32, total: ti.template(), q0: i32, q1: i32
-):
-    """Add links ``q0 .. q1 - 1`` to the ``C.swarm`` lanes of ``total`` (a local vector): each
-    link's weight and source are read once and applied to the lanes side by side. ``C.swarm``,
-    the swarm's size, is a compile-time constant: a lane per robot and no more (8 lanes for the
-    sharing task's 5 robots ran at 0.87 of 5, docs/performance.md)."""
-    lanes = ti.static(C.swarm)
+def swarm_link_sum(A: ti.template(), base: i32, cur: i32, total: ti.template(), q0: i32, q1: i32):
+    """Add links ``q0 .. q1 - 1`` to ``total``, a vector of the swarm's lanes (``base``: the
+    world's first stored vector, whose slot ``k`` is vector ``base + k``): each link's weight
+    scales its source slot's vector, one load, multiply and add for every robot at once."""
     for q in range(q0, q1):
-        weight = A.conn_w[q]
-        source = me + (A.conn_code[q] ^ cur) * lanes
-        for r in ti.static(range(lanes)):
-            total[r] = total[r] + weight * A.values[source + r]
+        total += A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
 
 
 @ti.func
 def store_living(
     A: ti.template(), C: ti.template(), S: ti.template(), at: i32, e: i32, total: ti.template()
 ):
-    """Node ``e``'s activation of each living robot's lane of ``total`` into its slot ``at``."""
-    act = A.act[e]
-    steep = A.steep[e]
+    """Node ``e``'s activation of each living robot's lane of ``total`` into stored vector
+    ``at``; a dead robot's lane keeps its value (and the spare lanes theirs)."""
+    new = squash(A.act[e], A.steep[e] * total)  # every lane at once: vector code
+    out = A.values[at]
     for r in ti.static(range(C.swarm)):
-        if r < C.n_robots and S.death[r] < 0:
-            A.values[at + r] = squash(act, steep * total[r])
+        if S.death[r] < 0:
+            out[r] = new[r]
+    A.values[at] = out
 
 
 @ti.func
 def evaluate_swarm(A: ti.template(), C: ti.template(), S: ti.template(), g: i32, w: i32, cur: i32):
-    """Step 2 on a sensor step for every living robot of world ``w`` at once (the WORLD layout):
-    its robots share genome ``g``, so each link is applied to the lanes side by side
-    (:func:`swarm_link_sum`). Each lane adds its links in the order :func:`evaluate` does, so
-    every robot gets the same floats."""
-    lanes = ti.static(C.swarm)
-    me = robot_values(C, w, 0)
-    mp = robot_partials(C, w, 0)
+    """Step 2 on a sensor step for every living robot of world ``w`` at once (the WORLD layout,
+    ``C.swarm <= LANES`` robots, so each slot is one stored vector): its robots share genome
+    ``g``, so each link is applied to all lanes at once (:func:`swarm_link_sum`). Each lane adds
+    its links in the order :func:`evaluate` does, so every robot gets the same floats."""
+    base = robot_values(C, w, 0) >> LANE_BITS
+    pbase = robot_partials(C, w, 0) >> LANE_BITS
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
         node = A.order[e]
-        total = ti.Vector([A.bias[e]] * lanes, dt=f32)
-        swarm_link_sum(A, C, me, cur, total, A.conn_start[e], A.conn_split[e])
+        total = LaneVector([A.bias[e]] * LANES)
+        swarm_link_sum(A, base, cur, total, A.conn_start[e], A.conn_split[e])
         if A.moving[e]:
-            for r in ti.static(range(lanes)):
-                A.partial[mp + node * lanes + r] = total[r]
-        swarm_link_sum(A, C, me, cur, total, A.conn_split[e], A.conn_start[e + 1])
-        store_living(A, C, S, me + (2 * node + cur) * lanes, e, total)
+            A.partial[pbase + node] = total
+        swarm_link_sum(A, base, cur, total, A.conn_split[e], A.conn_start[e + 1])
+        store_living(A, C, S, base + 2 * node + cur, e, total)
 
 
 @ti.func
 def evaluate_swarm_held(
     A: ti.template(), C: ti.template(), S: ti.template(), g: i32, w: i32, cur: i32
 ):
-    """Step 2 on a held step for world ``w``'s swarm at once: :func:`evaluate_held` lane by
-    lane."""
-    lanes = ti.static(C.swarm)
-    me = robot_values(C, w, 0)
-    mp = robot_partials(C, w, 0)
+    """Step 2 on a held step for world ``w``'s swarm at once: :func:`evaluate_held` for all
+    lanes at once (a node that does not move copies its whole vector)."""
+    base = robot_values(C, w, 0) >> LANE_BITS
+    pbase = robot_partials(C, w, 0) >> LANE_BITS
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
         node = A.order[e]
-        slot = me + 2 * node * lanes
+        slot = base + 2 * node
         if A.moving[e]:
-            total = ti.Vector([0.0] * lanes, dt=f32)
-            for r in ti.static(range(lanes)):
-                total[r] = A.partial[mp + node * lanes + r]
-            swarm_link_sum(A, C, me, cur, total, A.conn_split[e], A.conn_start[e + 1])
-            store_living(A, C, S, slot + cur * lanes, e, total)
+            total = A.partial[pbase + node]
+            swarm_link_sum(A, base, cur, total, A.conn_split[e], A.conn_start[e + 1])
+            store_living(A, C, S, slot + cur, e, total)
         else:
-            for r in ti.static(range(lanes)):
-                A.values[slot + cur * lanes + r] = A.values[slot + (1 - cur) * lanes + r]
+            A.values[slot + cur] = A.values[slot + 1 - cur]
 
 
 @ti.func
@@ -171,4 +194,4 @@ def freeze(A: ti.template(), C: ti.template(), w: i32, r: i32, t: i32):
     cur = t % 2
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
         node = me + 2 * A.order[e] * C.lanes
-        A.values[node + (1 - cur) * C.lanes] = A.values[node + cur * C.lanes]
+        set_value(A, node + (1 - cur) * C.lanes, value(A, node + cur * C.lanes))

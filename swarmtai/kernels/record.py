@@ -7,7 +7,7 @@ import taichi as ti
 
 import swarmtai.sim.states as st
 from swarmtai.kernels.constants import STATE_KEYS, STATE_WINDOWS
-from swarmtai.kernels.network import robot_values
+from swarmtai.kernels.network import robot_values, value
 from swarmtai.kernels.state import ALIVE
 from swarmtai.sim.layout import AGGREGATION, POSE, SHARING, STOP_THRESHOLD
 from swarmtai.sim.result import (
@@ -160,19 +160,19 @@ def record_states(
             if ti.static(j < n_q):
                 first = ti.static(rings[j // 4])
                 quadrant = ti.static(st.QUADRANTS[j % 4])
-                a = A.values[me + 2 * (first + quadrant[0]) * C.lanes]
-                b = A.values[me + 2 * (first + quadrant[1]) * C.lanes]
-                c = A.values[me + 2 * (first + quadrant[2]) * C.lanes]
+                a = value(A, me + 2 * (first + quadrant[0]) * C.lanes)
+                b = value(A, me + 2 * (first + quadrant[1]) * C.lanes)
+                c = value(A, me + 2 * (first + quadrant[2]) * C.lanes)
                 v = ti.min(ti.min(a, b), c)
             elif ti.static(j < n_q + n_1):
-                v = A.values[me + 2 * singles[j - n_q] * C.lanes]
+                v = value(A, me + 2 * singles[j - n_q] * C.lanes)
             else:  # left wheel, right wheel, stop flag
-                stop = A.values[me + (2 * (C.n_inputs + 2) + cur) * C.lanes] > STOP_THRESHOLD
+                stop = value(A, me + (2 * (C.n_inputs + 2) + cur) * C.lanes) > STOP_THRESHOLD
                 if ti.static(j == n_q + n_1 + 2):
                     v = ti.select(stop, 1.0, -1.0)
                 else:
                     o = ti.static(j - n_q - n_1)
-                    wheel = 2.0 * A.values[me + (2 * (C.n_inputs + o) + cur) * C.lanes] - 1.0
+                    wheel = 2.0 * value(A, me + (2 * (C.n_inputs + o) + cur) * C.lanes) - 1.0
                     v = ti.select(stop, 0.0, wheel)
             if not alive:
                 v = dead[j]

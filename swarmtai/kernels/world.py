@@ -26,6 +26,9 @@ from swarmtai.kernels.energy import settled, update_energy
 from swarmtai.kernels.grid import build_grid
 from swarmtai.kernels.motion import act, apply_moves
 from swarmtai.kernels.network import (
+    LANE_BITS,
+    LANES,
+    LaneVector,
     evaluate,
     evaluate_held,
     evaluate_swarm,
@@ -65,8 +68,9 @@ def start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: t
             for k in ti.static(range(POSE)):
                 A.tr_pose[w, 0, r, k] = S[k][r]
             A.tr_energy[w, 0, r] = C.emax
-    for i in range(C.node_stride * C.lanes):  # every robot's node values (and spare lanes)
-        A.values[w * C.node_stride * C.lanes + i] = 0.0
+    first = robot_values(C, w, 0) >> LANE_BITS
+    for i in range(C.node_stride * C.lanes // LANES):  # every robot's values (and spare lanes)
+        A.values[first + i] = LaneVector([0.0] * LANES)
     for k in ti.static(range(N_STATS)):
         S.stats[k] = 0.0
     if ti.static(C.states & STATE_WINDOWS):

@@ -37,7 +37,10 @@ def init(arch: str = "cpu") -> None:
                 enable_fallback=False,
                 offline_cache=True,
                 log_level=ti.ERROR,  # its warnings (e.g. "libcuda.so not found") are noise here
-                fast_math=True,
+                # no fast-math: the compiler may not reorder a float sum, so every code path
+                # that adds the same terms in the same order gets the same floats
+                # (kernels.network; docs/performance.md)
+                fast_math=False,
             )
     except Exception as exc:  # Taichi raises plain RuntimeErrors for missing devices
         raise SwarmtaiError(f"cannot start taichi on {arch}: {exc}") from exc

@@ -68,15 +68,18 @@ class _Buffers:
     ) -> None:
         self.worlds, self.robots, self.nodes, self.samples = worlds, robots, nodes, samples
         self.cells, self.device = cells, device
+        from swarmtai.kernels.network import LANES, lanes_for
         from swarmtai.kernels.state import N_SCRATCH, N_WORLD
 
-        make = _device_zeros if device else np.zeros
+        make = _device_zeros if device else _host_zeros
+        lanes = lanes_for(robots)
         self.pose = make((worlds, robots, 3), np.float32)
         self.energy = make((worlds, robots), np.float64)
         self.death = make((worlds, robots), np.int32)
-        # a world's robots side by side in every node slot (kernels.network.robot_values)
-        self.values = make((worlds * 2 * nodes * robots,), np.float32)
-        self.partial = make((worlds * nodes * robots,), np.float32)
+        # a world's robots side by side in every node slot (kernels.network.robot_values),
+        # stored as vectors of LANES floats
+        self.values = make((worlds * 2 * nodes * lanes // LANES, LANES), np.float32, vector=True)
+        self.partial = make((worlds * nodes * lanes // LANES, LANES), np.float32, vector=True)
         self.scratch = make((worlds, robots, N_SCRATCH), np.float32)
         self.world = make((worlds, N_WORLD), np.float64)
         self.grid_start = make((worlds, cells + 1), np.int32)
@@ -117,10 +120,19 @@ class _Buffers:
 TI_DTYPES = {"float32": "f32", "float64": "f64", "int32": "i32", "int64": "i64", "int8": "i8"}
 
 
-def _device_zeros(shape: tuple[int, ...], dtype: Any) -> Any:
+def _device_zeros(shape: tuple[int, ...], dtype: Any, vector: bool = False) -> Any:
+    """A Taichi ndarray of zeros; with ``vector`` its last axis is the elements' vector."""
     import taichi as ti
 
-    return ti.ndarray(getattr(ti, TI_DTYPES[np.dtype(dtype).name]), shape)
+    element = getattr(ti, TI_DTYPES[np.dtype(dtype).name])
+    if vector:
+        return ti.Vector.ndarray(shape[-1], element, shape[:-1])
+    return ti.ndarray(element, shape)
+
+
+def _host_zeros(shape: tuple[int, ...], dtype: Any, vector: bool = False) -> Any:
+    """A NumPy array of zeros (``vector``: its last axis is read as the elements' vector)."""
+    return np.zeros(shape, dtype)
 
 
 def _to_device(array: npt.NDArray[Any]) -> Any:

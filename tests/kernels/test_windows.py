@@ -58,7 +58,9 @@ def test_a_crowd_reads_what_casting_every_ray_reads(taichi_cpu, task_name, seed)
     """30 robots packed into a 0.8 m square around the station, at random headings: every robot
     has several others within its robot and obstacle rings, at every bearing and distance. At
     the start state (both simulators sense the same poses) the kernel's windowed readings equal
-    the reference's, which casts every ray, to float32 precision."""
+    the reference's, which casts every ray, to float32 precision: a grazing ray loses digits
+    in float32 (``-b - sqrt(b^2 - c)`` near tangency; up to 1.03e-5 of a reading measured, the
+    reference computing in float64), far below the up to 2 of a ray left out."""
     task = get_task(task_name, 30)
     params = SimParams()
     rng = np.random.default_rng(seed)
@@ -77,5 +79,5 @@ def test_a_crowd_reads_what_casting_every_ray_reads(taichi_cpu, task_name, seed)
     ref = ReferenceSimulator(task, params).run([phenotype], trial, steps=1, trace=True)
     a = kernel.trace.inputs[0, 0, 0].astype(np.float64)
     b = ref.trace.inputs[0, 0, 0]
-    assert np.abs(a - b).max() < 1e-5
+    assert np.abs(a - b).max() < 1e-4
     assert (b[:, 8:16] < 1.0).sum() > 30  # robot rings see many neighbours
