@@ -28,6 +28,7 @@ floats are the same; tests/sim/test_held.py).
 import taichi as ti
 
 from swarmtai.kernels.activation import squash
+from swarmtai.kernels.state import LOCAL_ROBOTS
 
 f32, i32 = ti.f32, ti.i32
 
@@ -132,17 +133,23 @@ def swarm_link_sum(A: ti.template(), base: i32, cur: i32, total: ti.template(), 
 
 
 @ti.func
-def store_living(
-    A: ti.template(), C: ti.template(), S: ti.template(), at: i32, e: i32, total: ti.template()
-):
-    """Node ``e``'s activation of each living robot's lane of ``total`` into stored vector
-    ``at``; a dead robot's lane keeps its value (and the spare lanes theirs)."""
-    new = squash(A.act[e], A.steep[e] * total)  # every lane at once: vector code
-    out = A.values[at]
-    for r in ti.static(range(C.swarm)):
-        if S.death[r] < 0:
-            out[r] = new[r]
-    A.values[at] = out
+def living_lanes(C: ti.template(), S: ti.template()):
+    """Which lanes hold a living robot (1) this step: a dead robot's and the spare lanes (0)
+    keep their values. Read from all LANES slots of the thread-local state (a spare slot's death
+    is 0: never alive), not only the swarm's: with lanes known to be 0 at compile time the
+    compiler drops them and finishes the odd lane in slow scalar code (docs/performance.md)."""
+    ti.static_assert(LANES == LOCAL_ROBOTS)
+    living = ti.Vector([0] * LANES, dt=i32)
+    for r in ti.static(range(LANES)):
+        living[r] = 1 if S.death[r] < 0 else 0
+    return living
+
+
+@ti.func
+def store_living(A: ti.template(), at: i32, e: i32, total: ti.template(), living: ti.template()):
+    """Node ``e``'s activation of ``total`` into stored vector ``at``, in the ``living`` lanes
+    only: every lane is computed (one vector activation, no lane left to scalar code)."""
+    A.values[at] = ti.select(living, squash(A.act[e], A.steep[e] * total), A.values[at])
 
 
 @ti.func
@@ -153,6 +160,7 @@ def evaluate_swarm(A: ti.template(), C: ti.template(), S: ti.template(), g: i32,
     its links in the order :func:`evaluate` does, so every robot gets the same floats."""
     base = robot_values(C, w, 0) >> LANE_BITS
     pbase = robot_partials(C, w, 0) >> LANE_BITS
+    living = living_lanes(C, S)
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
         node = A.order[e]
         total = LaneVector([A.bias[e]] * LANES)
@@ -160,7 +168,7 @@ def evaluate_swarm(A: ti.template(), C: ti.template(), S: ti.template(), g: i32,
         if A.moving[e]:
             A.partial[pbase + node] = total
         swarm_link_sum(A, base, cur, total, A.conn_split[e], A.conn_start[e + 1])
-        store_living(A, C, S, base + 2 * node + cur, e, total)
+        store_living(A, base + 2 * node + cur, e, total, living)
 
 
 @ti.func
@@ -171,13 +179,14 @@ def evaluate_swarm_held(
     lanes at once (a node that does not move copies its whole vector)."""
     base = robot_values(C, w, 0) >> LANE_BITS
     pbase = robot_partials(C, w, 0) >> LANE_BITS
+    living = living_lanes(C, S)
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
         node = A.order[e]
         slot = base + 2 * node
         if A.moving[e]:
             total = A.partial[pbase + node]
             swarm_link_sum(A, base, cur, total, A.conn_split[e], A.conn_start[e + 1])
-            store_living(A, C, S, slot + cur, e, total)
+            store_living(A, slot + cur, e, total, living)
         else:
             A.values[slot + cur] = A.values[slot + 1 - cur]
 
