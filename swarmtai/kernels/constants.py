@@ -145,9 +145,8 @@ def kernel_constants(params, ints, n_robots, grid, swarm, states):
         "drain_idle": p["drain_idle"],
         "drain_motor": p["drain_motor"],
         "charge_gain": p["charge_rate"] * p["dt"],
-        # 1 / (2 vmax), with the float32 vmax the wheel speeds were computed with: a product,
-        # not a quotient, so the compiler has no division to rewrite differently in the two
-        # state stores (tests/sim/test_layouts.py fails if it does)
+        # 1 / (2 vmax), with the float32 vmax the wheel speeds were computed with, once per
+        # launch: the speed statistic is multiplied by it
         "wheel_scale": 0.5 / ti.cast(vmax, f64),
         "tol_sq": ti.cast(p["charge_tolerance"] * p["charge_tolerance"], f32),
         "two_r_sq": 4.0 * rad * rad,

@@ -8,7 +8,6 @@ import taichi as ti
 import swarmtai.sim.states as st
 from swarmtai.kernels.constants import STATE_KEYS, STATE_WINDOWS
 from swarmtai.kernels.network import robot_values, value
-from swarmtai.kernels.state import ALIVE
 from swarmtai.sim.layout import AGGREGATION, POSE, SHARING, STOP_THRESHOLD
 from swarmtai.sim.result import (
     ALIVE_DISTANCE,
@@ -51,20 +50,15 @@ def record(
     any, the mean energy, speed and distance to the station); every ``sample_every`` steps the
     positions (aggregation's behaviours, Eq. 2-5); with ``trace`` the full state.
 
-    The float64 sums over the robots run in robot order. Their loop has an exit that is never
-    taken (no death step is below ALIVE) but that the compiler cannot rule out, so it does not
-    vectorise the loop: a vectorised sum adds in another order, and float addition is not
-    associative, so the last bits would depend on whether the state lives in the thread's
-    variables or in the arrays, and the layouts must agree bit for bit (remove the exit and
-    tests/sim/test_layouts.py fails on the sharing statistics)."""
+    The float64 sums over the robots run in robot order: without fast-math the compiler may not
+    reorder them (swarmtai.sim.backend), so both layouts and both state stores add alike
+    (tests/sim/test_layouts.py)."""
     if ti.static(energy):
         n_alive = 0
         step_energy = ti.cast(0.0, f64)
         step_speed = ti.cast(0.0, f64)
         step_dist = ti.cast(0.0, f64)
         for r in range(C.n_robots):
-            if S.death[r] < ALIVE:  # never taken: keeps the sums in robot order (docstring)
-                break
             if S.death[r] < 0:
                 n_alive += 1
                 vl64 = ti.cast(S.vl[r], f64)

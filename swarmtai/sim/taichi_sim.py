@@ -22,6 +22,7 @@ import numpy.typing as npt
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, held, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
+from swarmtai.sim.levels import by_levels
 from swarmtai.sim.params import KERNEL_PARAMS, SimParams, choice_codes
 from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
 from swarmtai.sim.states import StateSampling, vector_size
@@ -245,6 +246,7 @@ class TaichiSimulator:
         k = self._step
         local = n_r <= k.LOCAL_ROBOTS  # a thread keeps the swarm's state in its own variables
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
+        batch = by_levels(batch)  # nodes of one level side by side (the same floats)
         links = held.held_links(batch)  # which links change between sensor updates
         code = 2 * batch.conn_src + batch.conn_recurrent
         inputs: dict[str, Any] = {
