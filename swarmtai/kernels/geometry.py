@@ -81,21 +81,22 @@ def arc_move(
     s: ti.f32,
     vl: ti.f32,
     vr: ti.f32,
-    wheel_base: ti.f32,
+    inv_wheel_base: ti.f32,
     dt: ti.f32,
 ):
     """Differential drive with exact arc integration: chord 2 (v/w) sin(w dt/2) along
     theta + w dt/2 (docs/model.md), given the heading's (c, s) = (cos, sin) theta. The half-turn
     h = w dt / 2 is small (at most 0.23 rad with the paper's robot), so sin(h) / h and cos(h)
     come from their series (:func:`half_turn`) and the chord's direction from the angle-sum
-    rule: no trigonometric call. Returns the proposed (x, y) and the wrapped heading."""
+    rule: no trigonometric call. ``inv_wheel_base`` is 1 / the wheel base (a product per step,
+    not a quotient). Returns the proposed (x, y) and the wrapped heading."""
     v = 0.5 * (vl + vr)
-    omega = (vr - vl) / wheel_base
+    omega = (vr - vl) * inv_wheel_base
     half = 0.5 * omega * dt
     sinc, cos_half = half_turn(half)
     chord = v * dt * sinc
     heading = th + omega * dt
-    heading = heading - TWO_PI * ti.floor((heading + PI) / TWO_PI)
+    heading = heading - TWO_PI * ti.floor((heading + PI) * (1 / TWO_PI))
     sin_half = half * sinc
     return (
         x + chord * (c * cos_half - s * sin_half),
@@ -114,8 +115,12 @@ def half_turn(h: ti.f32):
     """(sin(h) / h, cos(h)): for |h| <= SERIES_TURN their Taylor series to h^8, exact in
     float32; otherwise the library's sin and cos."""
     h2 = h * h
-    sinc = 1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0)))
-    cos_h = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)))
+    # products by the reciprocals, not quotients: without fast-math every division is computed
+    # (a dozen cycles each, eight per robot and step); the series' last bit may differ
+    sinc = 1.0 - h2 * (1 / 6) * (
+        1.0 - h2 * (1 / 20) * (1.0 - h2 * (1 / 42) * (1.0 - h2 * (1 / 72)))
+    )
+    cos_h = 1.0 - h2 * 0.5 * (1.0 - h2 * (1 / 12) * (1.0 - h2 * (1 / 30) * (1.0 - h2 * (1 / 56))))
     if ti.abs(h) > SERIES_TURN:
         sinc = ti.sin(h) / h
         cos_h = ti.cos(h)

@@ -47,7 +47,7 @@ def propose_move(
 ):
     """Step 4, propose move: the exact arc of the differential drive (docs/model.md), kept in
     the scratch slots with the wheel speeds and the start position until collide and apply."""
-    qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.wheel_base, C.dt)
+    qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.inv_wheel_base, C.dt)
     S.oldx[r] = px
     S.oldy[r] = py
     S.vl[r] = vl

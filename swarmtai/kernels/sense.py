@@ -18,6 +18,7 @@ from swarmtai.sim.layout import OBSTACLE as OBS
 f32, i32 = ti.f32, ti.i32
 
 reading = ti.func(layout.reading)
+scaled_reading = ti.func(layout.scaled_reading)
 
 
 @ti.func
@@ -100,14 +101,14 @@ def sense(
                     if d_sq < C.rob_reach_sq:
                         cast_ring(rob, A.rays, C.rob_ring, c, s, px, py, C.rad, qx, qy)
     for k in ti.static(range(SECTORS)):
-        set_input(A, C, me, OBS + k, reading(obs[k], C.obs_range))
-        set_input(A, C, me, ROBOT + k, reading(rob[k], C.rob_range))
+        set_input(A, C, me, OBS + k, scaled_reading(obs[k], C.obs_scale))
+        set_input(A, C, me, ROBOT + k, scaled_reading(rob[k], C.rob_scale))
     if ti.static(energy):
         sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
         if px * px + py * py < C.sta_reach * C.sta_reach:
             cast_ring(sta, A.rays, C.sta_ring, c, s, px, py, C.sta_start, 0.0, 0.0)
         for k in ti.static(range(SECTORS)):
-            set_input(A, C, me, STATION + k, reading(sta[k], C.sta_range))
+            set_input(A, C, me, STATION + k, scaled_reading(sta[k], C.sta_scale))
         set_input(A, C, me, ENERGY, ti.cast(reading(S.energy[r], C.emax), f32))
         flag = W_OWNER if C.charging_input == INPUT_SELECTED else W_CHARGED
         charging = ti.cast(S.world[flag], i32) == r

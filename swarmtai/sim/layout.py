@@ -147,12 +147,27 @@ POSE = 3
 """A pose is (x, y, theta)."""
 
 
+def reading_scale(full):
+    """``2 / full``: the factor of :func:`scaled_reading` for a quantity whose full scale is
+    ``full``."""
+    return 2.0 / full
+
+
+def scaled_reading(value, scale):
+    """A sensor reading in [-1, 1]: ``2 value / full - 1`` (docs/model.md, "Sensors") computed
+    as ``value * scale - 1`` with ``scale`` = :func:`reading_scale` (full): the kernel computes
+    a ring's scale once per launch instead of a division per reading. Both simulators use this
+    one definition (the kernel as a ``ti.func``), so it takes no annotations Taichi would read
+    as types."""
+    return value * scale - 1.0
+
+
 def reading(value, full):
-    """A sensor reading in [-1, 1]: ``2 value / full - 1`` (docs/model.md, "Sensors"): a ray
-    distance over the ring's range (1: nothing within range), the number of robots within the
-    count range over N - 1, the energy over E_max. Both simulators use this one definition (the
-    kernel as a ``ti.func``), so it takes no annotations Taichi would read as types."""
-    return 2.0 * value / full - 1.0
+    """A sensor reading in [-1, 1]: a ray distance over the ring's range (1: nothing within
+    range), the number of robots within the count range over N - 1, the energy over E_max
+    (:func:`scaled_reading` of :func:`reading_scale`, written out: the kernel takes this as a
+    ``ti.func`` too, and a ``ti.func`` may call no plain Python function)."""
+    return value * (2.0 / full) - 1.0
 
 
 def wheel_speed(output, vmax):
