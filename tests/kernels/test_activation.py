@@ -14,43 +14,33 @@ def _run(x: np.ndarray, code: int | None, vector: bool) -> np.ndarray:
     from swarmtai.kernels.activation import exp_nonpositive, squash
     from swarmtai.kernels.network import LANES, LaneVector
 
-    @ti.kernel
-    def scalar(
-        x: ti.types.ndarray(dtype=ti.f32, ndim=1),
-        out: ti.types.ndarray(dtype=ti.f32, ndim=1),
-        c: ti.i32,
-        e: ti.i32,
-    ):
-        for i in range(x.shape[0]):
-            if e:
-                out[i] = exp_nonpositive(x[i])
-            else:
-                out[i] = squash(c, x[i])
+    def kernel(element):  # one body for scalars and for vectors of lanes
+        @ti.kernel
+        def run(
+            x: ti.types.ndarray(dtype=element, ndim=1),
+            out: ti.types.ndarray(dtype=element, ndim=1),
+            c: ti.i32,
+            e: ti.i32,
+        ):
+            for i in range(x.shape[0]):
+                if e:
+                    out[i] = exp_nonpositive(x[i])
+                else:
+                    out[i] = squash(c, x[i])
 
-    @ti.kernel
-    def lanes(
-        x: ti.types.ndarray(dtype=LaneVector, ndim=1),
-        out: ti.types.ndarray(dtype=LaneVector, ndim=1),
-        c: ti.i32,
-        e: ti.i32,
-    ):
-        for i in range(x.shape[0]):
-            if e:
-                out[i] = exp_nonpositive(x[i])
-            else:
-                out[i] = squash(c, x[i])
+        return run
 
     x32 = np.ascontiguousarray(x, np.float32)
     flags = (0 if code is None else code, int(code is None))
     if not vector:
         out = np.zeros_like(x32)
-        scalar(x32, out, *flags)
+        kernel(ti.f32)(x32, out, *flags)
         return out
     n = -(-len(x32) // LANES) * LANES
     padded = np.zeros(n, np.float32)
     padded[: len(x32)] = x32
     out = np.zeros((n // LANES, LANES), np.float32)
-    lanes(padded.reshape(-1, LANES), out, *flags)
+    kernel(LaneVector)(padded.reshape(-1, LANES), out, *flags)
     return out.ravel()[: len(x32)]
 
 
