@@ -11,10 +11,13 @@
 - the machinery: :mod:`~swarmtai.kernels.rings` (ray rings against discs),
   :mod:`~swarmtai.kernels.grid` (the neighbour grid), :mod:`~swarmtai.kernels.geometry` (ray
   casting, arc kinematics), :mod:`~swarmtai.kernels.state` (a world's state in the arrays or in
-  a thread's variables), :mod:`~swarmtai.kernels.constants` (rule codes, a launch's constants).
+  a thread's variables), :mod:`~swarmtai.kernels.constants` (rule codes, a launch's constants),
+  :mod:`~swarmtai.kernels.activation` (the nodes' sigmoid and tanh, for a robot or a swarm's
+  vector of lanes).
 
 The kernels import nothing from swarmtai but each other and the simulator's contract
-(:mod:`swarmtai.sim.layout`, :mod:`swarmtai.sim.params`, :mod:`swarmtai.sim.result`).
+(:mod:`swarmtai.sim.layout`, :mod:`swarmtai.sim.params`, :mod:`swarmtai.sim.result`,
+:mod:`swarmtai.sim.states`).
 Importing this package imports Taichi but never initialises it; :mod:`swarmtai.sim.backend` is
 the one place that calls ``ti.init``.
 """
