@@ -128,9 +128,10 @@ def kernel_constants(params, ints, n_robots, grid, swarm, states):
     )
     count_range = f("count_range")
     n_obs, n_rob, n_sta = values["n_obs_rays"], values["n_rob_rays"], values["n_sta_rays"]
+    lanes = variable(lanes_for(n_robots))
     derived = {
         "n_robots": n_robots,
-        "lanes": variable(lanes_for(n_robots)),  # a world's robots side by side in every slot
+        "lanes": lanes,  # a world's robots side by side in every slot
         "grid": grid,
         "swarm": swarm,
         "states": states,
@@ -166,7 +167,7 @@ def kernel_constants(params, ints, n_robots, grid, swarm, states):
         "wall_slide": f("wall_slide"),
         "robot_slide": f("robot_slide"),
         "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
-        "partial_stride": values["node_stride"] // 2 * lanes_for(n_robots),
+        "partial_stride": values["node_stride"] // 2 * lanes,
         "obs_ring": ring_of(0, n_obs, rad),
         "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
         "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),

@@ -22,7 +22,7 @@ import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
 from swarmtai.kernels.constants import SCALARS, STOP, kernel_constants
-from swarmtai.kernels.network import LANES, LaneVector, lanes_for
+from swarmtai.kernels.network import LaneVector
 from swarmtai.kernels.state import LOCAL_ROBOTS, array_state
 from swarmtai.kernels.world import control, finish_step, run_world, start
 
@@ -188,7 +188,6 @@ def run_step(
 __all__ = [
     "ARGUMENTS",
     "COLLIDE",
-    "LANES",
     "LOCAL_ROBOTS",
     "SCALARS",
     "SETTLE",
@@ -196,6 +195,5 @@ __all__ = [
     "THINK",
     "WORLD",
     "WORLD_ARRAYS",
-    "lanes_for",
     "run_step",
 ]

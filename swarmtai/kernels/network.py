@@ -46,15 +46,27 @@ def lanes_for(n_robots):
 
 
 @ti.func
+def lane_get(array: ti.template(), i: i32) -> f32:
+    """Flat place ``i`` of an array of lane vectors (the node values or the partial sums)."""
+    return array[i >> LANE_BITS][i & (LANES - 1)]
+
+
+@ti.func
+def lane_set(array: ti.template(), i: i32, x: f32):
+    """Set flat place ``i`` of an array of lane vectors."""
+    array[i >> LANE_BITS][i & (LANES - 1)] = x
+
+
+@ti.func
 def value(A: ti.template(), i: i32) -> f32:
     """Node value at flat place ``i`` (see the module docstring)."""
-    return A.values[i >> LANE_BITS][i & (LANES - 1)]
+    return lane_get(A.values, i)
 
 
 @ti.func
 def set_value(A: ti.template(), i: i32, x: f32):
     """Set the node value at flat place ``i``."""
-    A.values[i >> LANE_BITS][i & (LANES - 1)] = x
+    lane_set(A.values, i, x)
 
 
 @ti.func
@@ -101,8 +113,7 @@ def evaluate(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, cur: 
         node = A.order[e]
         total = link_sum(A, C, me, cur, A.bias[e], A.conn_start[e], A.conn_split[e])
         if A.moving[e]:
-            place = mp + node * C.lanes
-            A.partial[place >> LANE_BITS][place & (LANES - 1)] = total
+            lane_set(A.partial, mp + node * C.lanes, total)
         total = link_sum(A, C, me, cur, total, A.conn_split[e], A.conn_start[e + 1])
         set_value(A, me + (2 * node + cur) * C.lanes, squash(A.act[e], A.steep[e] * total))
 
@@ -115,8 +126,7 @@ def evaluate_held(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, 
         node = A.order[e]
         slot = me + 2 * node * C.lanes
         if A.moving[e]:
-            place = mp + node * C.lanes
-            start = A.partial[place >> LANE_BITS][place & (LANES - 1)]
+            start = lane_get(A.partial, mp + node * C.lanes)
             total = link_sum(A, C, me, cur, start, A.conn_split[e], A.conn_start[e + 1])
             set_value(A, slot + cur * C.lanes, squash(A.act[e], A.steep[e] * total))
         else:

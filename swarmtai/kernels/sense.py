@@ -17,8 +17,14 @@ from swarmtai.sim.layout import OBSTACLE as OBS
 
 f32, i32 = ti.f32, ti.i32
 
-reading = ti.func(layout.reading)
 scaled_reading = ti.func(layout.scaled_reading)
+reading_scale = ti.func(layout.reading_scale)
+
+
+@ti.func
+def reading(value, full):
+    """:func:`swarmtai.sim.layout.reading`, composed from the same two functions."""
+    return scaled_reading(value, reading_scale(full))
 
 
 @ti.func

@@ -165,9 +165,9 @@ def scaled_reading(value, scale):
 def reading(value, full):
     """A sensor reading in [-1, 1]: a ray distance over the ring's range (1: nothing within
     range), the number of robots within the count range over N - 1, the energy over E_max
-    (:func:`scaled_reading` of :func:`reading_scale`, written out: the kernel takes this as a
-    ``ti.func`` too, and a ``ti.func`` may call no plain Python function)."""
-    return value * (2.0 / full) - 1.0
+    (:func:`scaled_reading` of :func:`reading_scale`; the kernel composes the two as
+    ``ti.func`` s)."""
+    return scaled_reading(value, reading_scale(full))
 
 
 def wheel_speed(output, vmax):
