@@ -149,16 +149,21 @@ def test_a_world_the_kernel_does_not_compute_is_refused() -> None:
 
 
 def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) -> None:
-    """Swapping two arguments of the same type would compile and compute garbage; the front end
-    passes every argument by keyword from swarmtai.kernels.launch.ARGUMENTS, and the kernel's
-    signature lists exactly those names, in that order."""
+    """Swapping two arguments of the same type would compile and compute garbage; the kernel
+    takes its control arguments by name and every array through one argument pack whose
+    members are declared once, by name (swarmtai.kernels.launch.Arrays), and which the front
+    end builds by keyword: a missing or unknown array is refused when the pack is built."""
     import inspect
+
+    import numpy as np
 
     from swarmtai.kernels import launch
 
     signature = inspect.signature(launch.run_step._primal.func)
     assert tuple(signature.parameters) == launch.ARGUMENTS
-    assert launch.ARGUMENTS[: len(launch.CONTROL)] == (
+    assert (*launch.CONTROL, "A") == launch.ARGUMENTS
+    assert signature.parameters["A"].annotation is launch.Arrays
+    assert launch.CONTROL == (
         "energy",
         "trace",
         "phase",
@@ -170,7 +175,16 @@ def test_the_kernel_takes_its_arguments_by_the_names_of_one_table(taichi_cpu) ->
         "n_worlds",
         "n_robots",
     )
-    assert len(set(launch.ARGUMENTS)) == len(launch.ARGUMENTS)
+    members = tuple(launch.Arrays.members)
+    assert len(members) == 35
+    assert len(set(members)) == len(members)
+    assert members[:4] == ("ints", "params", "rays", "init_pose")
+    arrays = {name: np.zeros((1,) * launch.Arrays.members[name].ndim) for name in members}
+    launch.pack_arrays(**arrays)
+    with pytest.raises(TypeError, match=r"missing \['values'\], unknown \[\]"):
+        launch.pack_arrays(**{name: a for name, a in arrays.items() if name != "values"})
+    with pytest.raises(TypeError, match=r"missing \[\], unknown \['value'\]"):
+        launch.pack_arrays(**arrays, value=arrays["values"])
 
 
 def test_the_notebooks_use_only_the_public_api() -> None:

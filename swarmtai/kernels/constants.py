@@ -107,13 +107,14 @@ flag, ``swarm`` size and ``states`` (which state accumulators, :data:`STATE_KEYS
 float64 for the energy), and the three rings (:class:`~swarmtai.kernels.rings.Ring`)."""
 
 
-def kernel_constants(params, ints, n_robots, grid, swarm, states):
+def kernel_constants(A, n_robots, grid, swarm, states):
     """The :data:`Consts` of a launch, computed once in the kernel's prologue (each a variable
-    of the kernel, not recomputed at every use; called at compile time with the kernel's
-    ``params`` and ``ints`` arrays). Each value is computed as the docstrings of the step's
-    functions and the NumPy reference say, in the same precision, so that both round alike."""
-    p = {name: element(params, k) for k, name in enumerate(KERNEL_PARAMS)}
-    values = {name: variable(element(ints, k)) for k, name in enumerate(SCALARS)}
+    of the kernel, not recomputed at every use; called at compile time with the kernel's arrays
+    ``A``, of which it reads ``params`` and ``ints``). Each value is computed as the docstrings
+    of the step's functions and the NumPy reference say, in the same precision, so that both
+    round alike."""
+    p = {name: element(A.params, k) for k, name in enumerate(KERNEL_PARAMS)}
+    values = {name: variable(element(A.ints, k)) for k, name in enumerate(SCALARS)}
 
     def f(name):
         return variable(ti.cast(p[name], f32))

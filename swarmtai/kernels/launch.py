@@ -16,8 +16,6 @@ thread count and either layout. All arrays are NumPy arrays or Taichi ndarrays p
 sizes never recompile.
 """
 
-from collections import namedtuple
-
 import taichi as ti
 
 from swarmtai.kernels.collide import collide, slide
@@ -56,18 +54,64 @@ CONTROL = (
 ``swarm``: the robots whose networks the WORLD layout evaluates side by side, the swarm's
 size, 0 in the other layouts, and ``states``: the state accumulators kept), the steps and the
 batch's size."""
-Arrays = namedtuple(
-    "Arrays",
-    "ints params rays init_pose eval_start order bias steep act moving conn_start conn_split"
-    " conn_code conn_w pose robot_energy death values partial scratch world grid_start grid_fill"
-    " grid_items grid_cell samples stats state_cuts state_keys state_windows tr_pose tr_energy"
-    " tr_in tr_out tr_charge",
+Arrays = ti.types.argpack(
+    ints=ND(dtype=i32, ndim=1),  # SCALARS by name (swarmtai.kernels.constants)
+    params=ND(dtype=f64, ndim=1),  # the packed SimParams (KERNEL_PARAMS)
+    rays=ND(dtype=f32, ndim=2),
+    init_pose=ND(dtype=f32, ndim=3),
+    # the batch's networks (swarmtai.neat.phenotype, swarmtai.sim.held)
+    eval_start=ND(dtype=i32, ndim=1),
+    order=ND(dtype=i32, ndim=1),
+    bias=ND(dtype=f32, ndim=1),
+    steep=ND(dtype=f32, ndim=1),
+    act=ND(dtype=i32, ndim=1),
+    moving=ND(dtype=i32, ndim=1),
+    conn_start=ND(dtype=i32, ndim=1),
+    conn_split=ND(dtype=i32, ndim=1),
+    conn_code=ND(dtype=i32, ndim=1),
+    conn_w=ND(dtype=f32, ndim=1),
+    # the worlds' state
+    pose=ND(dtype=f32, ndim=3),
+    robot_energy=ND(dtype=f64, ndim=2),
+    death=ND(dtype=i32, ndim=2),
+    values=ND(dtype=LaneVector, ndim=1),
+    partial=ND(dtype=LaneVector, ndim=1),
+    scratch=ND(dtype=f32, ndim=3),
+    world=ND(dtype=f64, ndim=2),
+    grid_start=ND(dtype=i32, ndim=2),
+    grid_fill=ND(dtype=i32, ndim=2),
+    grid_items=ND(dtype=i32, ndim=2),
+    grid_cell=ND(dtype=i32, ndim=2),
+    # what is recorded: samples, statistics, state accumulators, the trace
+    samples=ND(dtype=f32, ndim=4),
+    stats=ND(dtype=f64, ndim=2),
+    state_cuts=ND(dtype=f64, ndim=1),
+    state_keys=ND(dtype=i64, ndim=3),
+    state_windows=ND(dtype=f64, ndim=3),
+    tr_pose=ND(dtype=f32, ndim=4),
+    tr_energy=ND(dtype=f64, ndim=3),
+    tr_in=ND(dtype=f32, ndim=4),
+    tr_out=ND(dtype=f32, ndim=4),
+    tr_charge=ND(dtype=i8, ndim=3),
 )
-"""The kernel's array arguments, in signature order, as the step's functions see them (``A``)."""
-ARGUMENTS = (*CONTROL, *Arrays._fields)
-"""Every argument of :func:`run_step` by name: the one table the front end
-(swarmtai.sim.taichi_sim) passes its keywords from; a test checks the signature against it.
-The integer vector ``ints`` holds :data:`~swarmtai.kernels.constants.SCALARS` by name."""
+"""The kernel's arrays, each declared once by name, dtype and rank: one argument pack (``A``
+in every step function: ``A.values``, ``A.pose``, ...) that the front end
+(swarmtai.sim.taichi_sim) builds by keyword, so no two arrays can be swapped by position."""
+
+
+def pack_arrays(**arrays):
+    """The :data:`Arrays` pack of a launch, from its arrays by name. Taichi's pack would take a
+    missing array as None and ignore an unknown one, so both are refused here."""
+    missing = [name for name in Arrays.members if name not in arrays]
+    unknown = [name for name in arrays if name not in Arrays.members]
+    if missing or unknown:
+        raise TypeError(f"the kernel's arrays: missing {missing}, unknown {unknown}")
+    return Arrays(**arrays)
+
+
+ARGUMENTS = (*CONTROL, "A")
+"""Every argument of :func:`run_step` by name: the control arguments, then the arrays' pack.
+The integer vector ``A.ints`` holds :data:`~swarmtai.kernels.constants.SCALARS` by name."""
 
 
 @ti.kernel
@@ -82,86 +126,13 @@ def run_step(
     t1: i32,
     n_worlds: i32,
     n_robots: i32,
-    ints: ND(dtype=i32, ndim=1),
-    params: ND(dtype=f64, ndim=1),
-    rays: ND(dtype=f32, ndim=2),
-    init_pose: ND(dtype=f32, ndim=3),
-    eval_start: ND(dtype=i32, ndim=1),
-    order: ND(dtype=i32, ndim=1),
-    bias: ND(dtype=f32, ndim=1),
-    steep: ND(dtype=f32, ndim=1),
-    act: ND(dtype=i32, ndim=1),
-    moving: ND(dtype=i32, ndim=1),
-    conn_start: ND(dtype=i32, ndim=1),
-    conn_split: ND(dtype=i32, ndim=1),
-    conn_code: ND(dtype=i32, ndim=1),
-    conn_w: ND(dtype=f32, ndim=1),
-    pose: ND(dtype=f32, ndim=3),
-    robot_energy: ND(dtype=f64, ndim=2),
-    death: ND(dtype=i32, ndim=2),
-    values: ND(dtype=LaneVector, ndim=1),
-    partial: ND(dtype=LaneVector, ndim=1),
-    scratch: ND(dtype=f32, ndim=3),
-    world: ND(dtype=f64, ndim=2),
-    grid_start: ND(dtype=i32, ndim=2),
-    grid_fill: ND(dtype=i32, ndim=2),
-    grid_items: ND(dtype=i32, ndim=2),
-    grid_cell: ND(dtype=i32, ndim=2),
-    samples: ND(dtype=f32, ndim=4),
-    stats: ND(dtype=f64, ndim=2),
-    state_cuts: ND(dtype=f64, ndim=1),
-    state_keys: ND(dtype=i64, ndim=3),
-    state_windows: ND(dtype=f64, ndim=3),
-    tr_pose: ND(dtype=f32, ndim=4),
-    tr_energy: ND(dtype=f64, ndim=3),
-    tr_in: ND(dtype=f32, ndim=4),
-    tr_out: ND(dtype=f32, ndim=4),
-    tr_charge: ND(dtype=i8, ndim=3),
+    A: Arrays,
 ):
     """Run ``phase`` for ``n_worlds`` worlds of ``n_robots`` robots (see the module docstring):
     WORLD and WORLD_ARRAYS run steps ``t0 .. t1 - 1``; START, THINK, COLLIDE and SETTLE run one
     phase of step ``t0`` in the robot-parallel layout. ``energy``: the energy model (station,
     energy, the charging inputs); ``grid``: whether the neighbour grid is used (grid_n > 1)."""
-    A = ti.static(
-        Arrays(
-            ints=ints,
-            params=params,
-            rays=rays,
-            init_pose=init_pose,
-            eval_start=eval_start,
-            order=order,
-            bias=bias,
-            steep=steep,
-            act=act,
-            moving=moving,
-            conn_start=conn_start,
-            conn_split=conn_split,
-            conn_code=conn_code,
-            conn_w=conn_w,
-            pose=pose,
-            robot_energy=robot_energy,
-            death=death,
-            values=values,
-            partial=partial,
-            scratch=scratch,
-            world=world,
-            grid_start=grid_start,
-            grid_fill=grid_fill,
-            grid_items=grid_items,
-            grid_cell=grid_cell,
-            samples=samples,
-            stats=stats,
-            state_cuts=state_cuts,
-            state_keys=state_keys,
-            state_windows=state_windows,
-            tr_pose=tr_pose,
-            tr_energy=tr_energy,
-            tr_in=tr_in,
-            tr_out=tr_out,
-            tr_charge=tr_charge,
-        )
-    )
-    C = ti.static(kernel_constants(params, ints, n_robots, grid, swarm, states))
+    C = ti.static(kernel_constants(A, n_robots, grid, swarm, states))
     if ti.static(phase in (WORLD, WORLD_ARRAYS)):
         for i in range(n_worlds * WORLD_SPREAD):  # world w is item w * WORLD_SPREAD
             if i % WORLD_SPREAD == 0:
@@ -195,5 +166,6 @@ __all__ = [
     "THINK",
     "WORLD",
     "WORLD_ARRAYS",
+    "pack_arrays",
     "run_step",
 ]

@@ -296,6 +296,7 @@ class TaichiSimulator:
             "tr_out": tr["outputs"],
             "tr_charge": tr["charging"],
         }
+        pack = k.pack_arrays(**arrays)  # built once: every launch of the run passes these
         kernel = k.run_step
 
         def launch(phase: int, t0: int, t1: int) -> None:
@@ -310,7 +311,7 @@ class TaichiSimulator:
                 t1=t1,
                 n_worlds=n_w,
                 n_robots=n_r,
-                **arrays,
+                A=pack,
             )
 
         if self.layout == "world":
