@@ -73,27 +73,29 @@ def ray_walls(ox: ti.f32, oy: ti.f32, ux: ti.f32, uy: ti.f32, half: ti.f32):
 
 
 @ti.func
-def arc_move(
-    x: ti.f32,
-    y: ti.f32,
-    th: ti.f32,
-    c: ti.f32,
-    s: ti.f32,
-    vl: ti.f32,
-    vr: ti.f32,
-    inv_wheel_base: ti.f32,
-    dt: ti.f32,
-):
+def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: ti.template()):
     """Differential drive with exact arc integration: chord 2 (v/w) sin(w dt/2) along
     theta + w dt/2 (docs/model.md), given the heading's (c, s) = (cos, sin) theta. The half-turn
     h = w dt / 2 is small (at most 0.23 rad with the paper's robot), so sin(h) / h and cos(h)
     come from their series (:func:`half_turn`) and the chord's direction from the angle-sum
     rule: no trigonometric call. ``inv_wheel_base`` is 1 / the wheel base (a product per step,
-    not a quotient). Returns the proposed (x, y) and the wrapped heading."""
+    not a quotient). Returns the proposed (x, y) and the wrapped heading. With ``lanes`` the
+    arguments are vectors of a swarm's robots, each lane computed as one robot's scalars are
+    (the same floats: IEEE arithmetic per lane, no fast-math)."""
     v = 0.5 * (vl + vr)
     omega = (vr - vl) * inv_wheel_base
     half = 0.5 * omega * dt
-    sinc, cos_half = half_turn(half)
+    sinc, cos_half = half_turn_series(half)
+    if ti.static(lanes):
+        wide = ti.abs(half) > SERIES_TURN
+        if wide.any():
+            for k in ti.static(range(half.n)):
+                if wide[k]:
+                    sinc_k, cos_k = half_turn(half[k])
+                    sinc[k] = sinc_k
+                    cos_half[k] = cos_k
+    else:
+        sinc, cos_half = half_turn(half)
     chord = v * dt * sinc
     heading = th + omega * dt
     heading = heading - TWO_PI * ti.floor((heading + PI) * (1 / TWO_PI))
@@ -113,7 +115,18 @@ h^10 / 11! and h^10 / 10!, are below 3e-10 there); beyond it, the library's sin 
 @ti.func
 def half_turn(h: ti.f32):
     """(sin(h) / h, cos(h)): for |h| <= SERIES_TURN their Taylor series to h^8, exact in
-    float32; otherwise the library's sin and cos."""
+    float32 (:func:`half_turn_series`); otherwise the library's sin and cos."""
+    sinc, cos_h = half_turn_series(h)
+    if ti.abs(h) > SERIES_TURN:
+        sinc = ti.sin(h) / h
+        cos_h = ti.cos(h)
+    return sinc, cos_h
+
+
+@ti.func
+def half_turn_series(h):
+    """The Taylor series of (sin(h) / h, cos(h)) to h^8, elementwise on a scalar or a vector
+    (valid for |h| <= SERIES_TURN)."""
     h2 = h * h
     # products by the reciprocals, not quotients: without fast-math every division is computed
     # (a dozen cycles each, eight per robot and step); the series' last bit may differ
@@ -121,7 +134,4 @@ def half_turn(h: ti.f32):
         1.0 - h2 * (1 / 20) * (1.0 - h2 * (1 / 42) * (1.0 - h2 * (1 / 72)))
     )
     cos_h = 1.0 - h2 * 0.5 * (1.0 - h2 * (1 / 12) * (1.0 - h2 * (1 / 30) * (1.0 - h2 * (1 / 56))))
-    if ti.abs(h) > SERIES_TURN:
-        sinc = ti.sin(h) / h
-        cos_h = ti.cos(h)
     return sinc, cos_h

@@ -11,7 +11,8 @@ import taichi as ti
 import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
-from swarmtai.kernels.network import robot_values, value
+from swarmtai.kernels.network import LANE_BITS, LANES, living_lanes, robot_values, value
+from swarmtai.kernels.state import LOCAL_ROBOTS
 from swarmtai.sim.layout import STOP_THRESHOLD
 
 f32, i32 = ti.f32, ti.i32
@@ -47,7 +48,7 @@ def propose_move(
 ):
     """Step 4, propose move: the exact arc of the differential drive (docs/model.md), kept in
     the scratch slots with the wheel speeds and the start position until collide and apply."""
-    qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.inv_wheel_base, C.dt)
+    qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.inv_wheel_base, C.dt, False)
     S.oldx[r] = px
     S.oldy[r] = py
     S.vl[r] = vl
@@ -85,6 +86,39 @@ def act(
                 else:
                     A.tr_out[w, t, r, i - C.n_inputs] = x
     propose_move(C, S, r, S.x[r], S.y[r], S.th[r], S.cos[r], S.sin[r], vl, vr)
+
+
+@ti.func
+def act_swarm(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32):
+    """Steps 3-4 for every robot of world ``w`` at once (the WORLD layout, its state in the
+    thread's vectors of LOCAL_ROBOTS lanes): :func:`actuate` and :func:`propose_move` on the
+    swarm's lanes, one vector operation for all robots (an output's slot is one stored vector,
+    :mod:`~swarmtai.kernels.network`). Each lane computes what :func:`act` computes for its
+    robot, with the same floats; a dead robot's and the spare lanes propose to stay."""
+    ti.static_assert(LANES == LOCAL_ROBOTS)
+    out = (robot_values(C, w, 0) >> LANE_BITS) + 2 * C.n_inputs + t % 2  # output 0's vector
+    o_left, o_right, o_stop = A.values[out], A.values[out + 2], A.values[out + 4]
+    moves = ti.select(living_lanes(C, S), ti.select(o_stop <= STOP_THRESHOLD, 1, 0), 0)
+    vl = ti.select(moves, wheel_speed(o_left, C.vmax), 0.0)
+    vr = ti.select(moves, wheel_speed(o_right, C.vmax), 0.0)
+    x, y, th = lanes(S.x), lanes(S.y), lanes(S.th)
+    qx, qy, qth = arc_move(
+        x, y, th, lanes(S.cos), lanes(S.sin), vl, vr, C.inv_wheel_base, C.dt, True
+    )
+    for r in ti.static(range(LANES)):
+        S.oldx[r] = x[r]
+        S.oldy[r] = y[r]
+        S.vl[r] = vl[r]
+        S.vr[r] = vr[r]
+        S.qx[r] = qx[r]
+        S.qy[r] = qy[r]
+        S.qth[r] = qth[r]
+
+
+@ti.func
+def lanes(column: ti.template()):
+    """A thread-local state's column as one vector of LOCAL_ROBOTS lanes."""
+    return ti.Vector([column[r] for r in ti.static(range(LOCAL_ROBOTS))], dt=f32)
 
 
 @ti.func

@@ -24,7 +24,7 @@ from swarmtai.kernels.collide import collide, slide
 from swarmtai.kernels.constants import STATE_WINDOWS, STOP
 from swarmtai.kernels.energy import settled, update_energy
 from swarmtai.kernels.grid import build_grid
-from swarmtai.kernels.motion import act, apply_moves
+from swarmtai.kernels.motion import act, act_swarm, apply_moves
 from swarmtai.kernels.network import (
     LANE_BITS,
     LANES,
@@ -133,8 +133,11 @@ def control_swarm(
         evaluate_swarm(A, C, S, g, w, t % 2)
     else:
         evaluate_swarm_held(A, C, S, g, w, t % 2)
-    for r in range(C.n_robots):
-        act(A, C, S, w, r, t, trace)
+    if ti.static(trace):
+        for r in range(C.n_robots):
+            act(A, C, S, w, r, t, trace)
+    else:
+        act_swarm(A, C, S, w, t)
 
 
 @ti.func
