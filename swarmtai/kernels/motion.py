@@ -73,29 +73,41 @@ def act(
     vl = ti.cast(0.0, f32)
     vr = ti.cast(0.0, f32)
     if S.death[r] < 0:
-        me = robot_values(C, w, r)
-        cur = t % 2
-        left, right = actuate(A, C, me, cur)
+        left, right = actuate(A, C, robot_values(C, w, r), t % 2)
         vl = left
         vr = right
         if ti.static(trace):
-            for i in range(C.n_inputs + N_OUT):
-                x = value(A, me + (2 * i + cur) * C.lanes)
-                if i < C.n_inputs:
-                    A.tr_in[w, t, r, i] = x
-                else:
-                    A.tr_out[w, t, r, i - C.n_inputs] = x
+            trace_network(A, C, w, r, t)
     propose_move(C, S, r, S.x[r], S.y[r], S.th[r], S.cos[r], S.sin[r], vl, vr)
 
 
 @ti.func
-def act_swarm(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32):
+def trace_network(A: ti.template(), C: ti.template(), w: i32, r: i32, t: i32):
+    """The trace of robot ``r``'s inputs and outputs in step ``t`` (a living robot's)."""
+    me = robot_values(C, w, r)
+    for i in range(C.n_inputs + N_OUT):
+        x = value(A, me + (2 * i + t % 2) * C.lanes)
+        if i < C.n_inputs:
+            A.tr_in[w, t, r, i] = x
+        else:
+            A.tr_out[w, t, r, i - C.n_inputs] = x
+
+
+@ti.func
+def act_swarm(
+    A: ti.template(), C: ti.template(), S: ti.template(), w: i32, t: i32, trace: ti.template()
+):
     """Steps 3-4 for every robot of world ``w`` at once (the WORLD layout, its state in the
     thread's vectors of LOCAL_ROBOTS lanes): :func:`actuate` and :func:`propose_move` on the
     swarm's lanes, one vector operation for all robots (an output's slot is one stored vector,
     :mod:`~swarmtai.kernels.network`). Each lane computes what :func:`act` computes for its
-    robot, with the same floats; a dead robot's and the spare lanes propose to stay."""
+    robot, with the same floats (tests/sim/test_layouts.py); a dead robot's and the spare lanes
+    propose to stay. About a tenth of an evolved step before (docs/performance.md)."""
     ti.static_assert(LANES == LOCAL_ROBOTS)
+    if ti.static(trace):
+        for r in range(C.n_robots):
+            if S.death[r] < 0:
+                trace_network(A, C, w, r, t)
     out = (robot_values(C, w, 0) >> LANE_BITS) + 2 * C.n_inputs + t % 2  # output 0's vector
     o_left, o_right, o_stop = A.values[out], A.values[out + 2], A.values[out + 4]
     moves = ti.select(living_lanes(C, S), ti.select(o_stop <= STOP_THRESHOLD, 1, 0), 0)

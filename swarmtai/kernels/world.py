@@ -12,9 +12,10 @@ docstring):
 9. record (:mod:`~swarmtai.kernels.record`).
 
 Steps 1-4 are one robot's (:func:`control`) or, in the WORLD layout, the swarm's
-(:func:`control_swarm`: every robot perceives, the networks run side by side, every robot
-acts); 6-9 are one world's (:func:`finish_step`, which then rebuilds the neighbour grid for the
-next step). :func:`run_world` is a world's whole time loop; :mod:`~swarmtai.kernels.launch`
+(:func:`control_swarm`: every robot perceives, then the networks run side by side and the
+robots act side by side, as vectors of the swarm's lanes); 6-9 are one world's
+(:func:`finish_step`, which then rebuilds the neighbour grid for the next step).
+:func:`run_world` is a world's whole time loop; :mod:`~swarmtai.kernels.launch`
 drives these in either layout.
 """
 
@@ -122,9 +123,10 @@ def control_swarm(
     trace: ti.template(),
 ):
     """Steps 1-4 for every robot of world ``w`` at step ``t`` (the WORLD layout): each robot
-    perceives, the swarm's networks run side by side (:func:`evaluate_swarm`), each robot
-    actuates and proposes its move. The same as :func:`control` robot by robot: sensing reads
-    the poses at the start of the step and the moves are only proposed."""
+    perceives, the swarm's networks run side by side (:func:`evaluate_swarm`), and the robots
+    actuate and propose their moves side by side (:func:`act_swarm`). The same as
+    :func:`control` robot by robot: sensing reads the poses at the start of the step and the
+    moves are only proposed."""
     sensing = is_sensor_step(C, t)
     g = w // C.n_trials
     for r in range(C.n_robots):
@@ -133,11 +135,7 @@ def control_swarm(
         evaluate_swarm(A, C, S, g, w, t % 2)
     else:
         evaluate_swarm_held(A, C, S, g, w, t % 2)
-    if ti.static(trace):
-        for r in range(C.n_robots):
-            act(A, C, S, w, r, t, trace)
-    else:
-        act_swarm(A, C, S, w, t)
+    act_swarm(A, C, S, w, t, trace)
 
 
 @ti.func

@@ -4,11 +4,14 @@ Run here on the CPU backend; on a GPU the robot layout is the default."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from swarmtai.neat.genome import ConnectionGene, io_nodes, make_genome
 from swarmtai.neat.phenotype import compile_genome
+from swarmtai.sim.layout import STOP_THRESHOLD
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
@@ -22,6 +25,9 @@ def assert_same(ref, other) -> None:
     """Two runs' results and traces are the same bit for bit (NaN where a robot was dead)."""
     for field in FIELDS:
         assert np.array_equal(getattr(ref, field), getattr(other, field)), field
+    assert (ref.trace is None) == (other.trace is None)
+    if ref.trace is None:
+        return
     for field in ("pose", "energy", "inputs", "outputs", "charging"):
         assert np.array_equal(
             getattr(ref.trace, field), getattr(other.trace, field), equal_nan=True
@@ -74,7 +80,6 @@ def test_auto_layout_per_backend(taichi_cpu) -> None:
 @pytest.mark.parametrize("robots", [5, 30])
 def test_layouts_agree_under_the_slide_rule(taichi_cpu, robots: int) -> None:
     """The sequential slide rule runs one thread per world in the robot layout: same results."""
-    import dataclasses
 
     task = get_task("sharing", robots)
     params = dataclasses.replace(SimParams(), collision="slide")
@@ -106,6 +111,33 @@ def test_a_batch_cut_into_launches_equals_one_launch(taichi_cpu, monkeypatch, lo
         assert np.array_equal(getattr(one, field), getattr(cut, field)), field
     assert np.array_equal(one.trace.inputs, cut.trace.inputs, equal_nan=True)
     assert np.any(one.death_step > 0)
+
+
+@pytest.mark.parametrize("trace", [False, True])
+def test_layouts_agree_on_wide_turns(taichi_cpu, trace) -> None:
+    """Fast wheels (1 m/s) turn a robot by more than SERIES_TURN (0.5 rad) in half a step, up
+    to 1.9 rad, where the arc takes the library's sine and cosine (the series would be off by
+    1e-6 at 1.5 rad): the swarm's lanes (the world layout's act_swarm) take them for just those
+    lanes and move every robot as the robot layout does, traced or not."""
+    from swarmtai.kernels.geometry import SERIES_TURN
+
+    task = get_task("aggregation")
+    params = dataclasses.replace(SimParams(), max_speed=1.0)
+    rng = np.random.default_rng(11)
+    phenotypes = [compile_genome(random_complex(task.n_inputs, rng, drive=4.0)) for _ in range(3)]
+    poses = random_poses(2, task.n_robots, params, rng, energy=False)
+    traced = TaichiSimulator(task, params).run(phenotypes, poses, steps=300, trace=True)
+    out = traced.trace.outputs
+    half = params.dt * params.max_speed * (out[..., 1] - out[..., 0]) / params.wheel_base
+    stopped = out[..., 2] > STOP_THRESHOLD
+    assert np.any((np.abs(half) > 3 * SERIES_TURN) & ~stopped)
+    assert np.any((np.abs(half) <= SERIES_TURN) & ~stopped)
+    world = TaichiSimulator(task, params).run(phenotypes, poses, steps=300, trace=trace)
+    robot = TaichiSimulator(task, params, layout="robot").run(
+        phenotypes, poses, steps=300, trace=trace
+    )
+    assert_same(world, robot)
+    assert np.array_equal(world.final_pose, traced.final_pose)
 
 
 def test_launch_steps_must_be_positive(taichi_cpu) -> None:
@@ -143,7 +175,6 @@ A sensor period of 3 lets the revival land on either parity of the node slots.""
 def test_layouts_agree_through_a_revival(taichi_cpu, monkeypatch, layout, device) -> None:
     """A robot that dies while held and is charged back to life resumes the network state it
     died with (recurrent and feedforward genomes) in every layout, bit for bit."""
-    import dataclasses
 
     task = get_task("sharing")
     params = dataclasses.replace(SimParams(), **REVIVAL)
