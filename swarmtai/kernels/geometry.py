@@ -77,8 +77,9 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
     """Differential drive with exact arc integration: chord 2 (v/w) sin(w dt/2) along
     theta + w dt/2 (docs/model.md), given the heading's (c, s) = (cos, sin) theta. The half-turn
     h = w dt / 2 is small (at most 0.23 rad with the paper's robot), so sin(h) / h and cos(h)
-    come from their series (:func:`half_turn`) and the chord's direction from the angle-sum
-    rule: no trigonometric call. ``inv_wheel_base`` is 1 / the wheel base (a product per step,
+    come from their series (:func:`half_turn_series`; the library's sin and cos only beyond
+    SERIES_TURN) and the chord's direction from the angle-sum rule, with no other
+    trigonometric call. ``inv_wheel_base`` is 1 / the wheel base (a product per step,
     not a quotient). Returns the proposed (x, y) and the wrapped heading. With ``lanes`` the
     arguments are vectors of a swarm's robots, each lane computed as one robot's scalars are
     (the same floats: IEEE arithmetic per lane, no fast-math)."""
@@ -86,16 +87,16 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
     omega = (vr - vl) * inv_wheel_base
     half = 0.5 * omega * dt
     sinc, cos_half = half_turn_series(half)
-    if ti.static(lanes):
+    if ti.static(lanes):  # the library's sine and cosine for just the lanes that need them
         wide = ti.abs(half) > SERIES_TURN
         if wide.any():
             for k in ti.static(range(half.n)):
                 if wide[k]:
-                    sinc_k, cos_k = half_turn(half[k])
-                    sinc[k] = sinc_k
-                    cos_half[k] = cos_k
-    else:
-        sinc, cos_half = half_turn(half)
+                    sinc[k] = ti.sin(half[k]) / half[k]
+                    cos_half[k] = ti.cos(half[k])
+    elif ti.abs(half) > SERIES_TURN:
+        sinc = ti.sin(half) / half
+        cos_half = ti.cos(half)
     chord = v * dt * sinc
     heading = th + omega * dt
     heading = heading - TWO_PI * ti.floor((heading + PI) * (1 / TWO_PI))
@@ -108,19 +109,8 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
 
 
 SERIES_TURN = 0.5
-"""Radians: up to this half-turn :func:`half_turn` sums the series (their next terms,
+"""Radians: up to this half-turn :func:`arc_move` sums the series (their next terms,
 h^10 / 11! and h^10 / 10!, are below 3e-10 there); beyond it, the library's sin and cos."""
-
-
-@ti.func
-def half_turn(h: ti.f32):
-    """(sin(h) / h, cos(h)): for |h| <= SERIES_TURN their Taylor series to h^8, exact in
-    float32 (:func:`half_turn_series`); otherwise the library's sin and cos."""
-    sinc, cos_h = half_turn_series(h)
-    if ti.abs(h) > SERIES_TURN:
-        sinc = ti.sin(h) / h
-        cos_h = ti.cos(h)
-    return sinc, cos_h
 
 
 @ti.func

@@ -96,7 +96,10 @@ Arrays = ti.types.argpack(
 )
 """The kernel's arrays, each declared once by name, dtype and rank: one argument pack (``A``
 in every step function: ``A.values``, ``A.pose``, ...) that the front end
-(swarmtai.sim.taichi_sim) builds by keyword, so no two arrays can be swapped by position."""
+(swarmtai.sim.taichi_sim) builds by keyword, so no two arrays can be swapped by position.
+Taichi passes the members as ordinary array arguments and puts their names in the kernel's
+scope as immutable arguments: a variable of :func:`run_step` must not take one of these names
+(``world``, ``order``, ...), or the kernel does not compile."""
 
 
 def pack_arrays(**arrays):
