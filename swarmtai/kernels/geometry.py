@@ -90,7 +90,7 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
     if ti.static(lanes):  # the library's sine and cosine for just the lanes that need them
         wide = ti.abs(half) > SERIES_TURN
         if wide.any():
-            for k in ti.static(range(half.n)):
+            for k in range(half.n):  # a loop, not unrolled: one copy of the calls to compile
                 if wide[k]:
                     sinc[k] = ti.sin(half[k]) / half[k]
                     cos_half[k] = ti.cos(half[k])
