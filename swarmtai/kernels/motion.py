@@ -11,7 +11,7 @@ import taichi as ti
 import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
-from swarmtai.kernels.network import LANE_BITS, LANES, living_lanes, robot_values, value
+from swarmtai.kernels.network import LANES, living_lanes, robot_values, value, world_vectors
 from swarmtai.kernels.state import LOCAL_ROBOTS
 from swarmtai.sim.layout import STOP_THRESHOLD
 
@@ -108,7 +108,7 @@ def act_swarm(
         for r in range(C.n_robots):
             if S.death[r] < 0:
                 trace_network(A, C, w, r, t)
-    out = (robot_values(C, w, 0) >> LANE_BITS) + 2 * C.n_inputs + t % 2  # output 0's vector
+    out = world_vectors(C, w) + 2 * C.n_inputs + t % 2  # output 0's vector
     o_left, o_right, o_stop = A.values[out], A.values[out + 2], A.values[out + 4]
     moves = ti.select(living_lanes(C, S), ti.select(o_stop <= STOP_THRESHOLD, 1, 0), 0)
     vl = ti.select(moves, wheel_speed(o_left, C.vmax), 0.0)

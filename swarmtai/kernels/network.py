@@ -79,6 +79,13 @@ def robot_values(C: ti.template(), w: i32, r: i32) -> i32:
 
 
 @ti.func
+def world_vectors(C: ti.template(), w: i32) -> i32:
+    """World ``w``'s first stored vector of node values: with ``lanes == LANES`` (a swarm of up
+    to LANES robots) its slot ``k`` is vector ``world_vectors + k``, all its robots at once."""
+    return robot_values(C, w, 0) >> LANE_BITS
+
+
+@ti.func
 def robot_partials(C: ti.template(), w: i32, r: i32) -> i32:
     """Where robot ``r`` of world ``w`` keeps its nodes' partial sums: node ``i``'s at
     ``robot_partials + i * lanes`` (one slot per node, robots side by side as in the values)."""
@@ -168,7 +175,7 @@ def evaluate_swarm(A: ti.template(), C: ti.template(), S: ti.template(), g: i32,
     ``C.swarm <= LANES`` robots, so each slot is one stored vector): its robots share genome
     ``g``, so each link is applied to all lanes at once (:func:`swarm_link_sum`). Each lane adds
     its links in the order :func:`evaluate` does, so every robot gets the same floats."""
-    base = robot_values(C, w, 0) >> LANE_BITS
+    base = world_vectors(C, w)
     pbase = robot_partials(C, w, 0) >> LANE_BITS
     living = living_lanes(C, S)
     for e in range(A.eval_start[g], A.eval_start[g + 1]):
@@ -187,7 +194,7 @@ def evaluate_swarm_held(
 ):
     """Step 2 on a held step for world ``w``'s swarm at once: :func:`evaluate_held` for all
     lanes at once (a node that does not move copies its whole vector)."""
-    base = robot_values(C, w, 0) >> LANE_BITS
+    base = world_vectors(C, w)
     pbase = robot_partials(C, w, 0) >> LANE_BITS
     living = living_lanes(C, S)
     for e in range(A.eval_start[g], A.eval_start[g + 1]):

@@ -27,7 +27,6 @@ from swarmtai.kernels.energy import settled, update_energy
 from swarmtai.kernels.grid import build_grid
 from swarmtai.kernels.motion import act, act_swarm, apply_moves
 from swarmtai.kernels.network import (
-    LANE_BITS,
     LANES,
     LaneVector,
     evaluate,
@@ -36,6 +35,7 @@ from swarmtai.kernels.network import (
     evaluate_swarm_held,
     robot_partials,
     robot_values,
+    world_vectors,
 )
 from swarmtai.kernels.record import record, record_settled
 from swarmtai.kernels.sense import is_sensor_step, perceive
@@ -69,7 +69,7 @@ def start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: t
             for k in ti.static(range(POSE)):
                 A.tr_pose[w, 0, r, k] = S[k][r]
             A.tr_energy[w, 0, r] = C.emax
-    first = robot_values(C, w, 0) >> LANE_BITS
+    first = world_vectors(C, w)
     for i in range(C.node_stride * C.lanes // LANES):  # every robot's values (and spare lanes)
         A.values[first + i] = LaneVector([0.0] * LANES)
     for k in ti.static(range(N_STATS)):
