@@ -92,11 +92,9 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
         if wide.any():
             for k in range(half.n):  # a loop, not unrolled: one copy of the calls to compile
                 if wide[k]:
-                    sinc[k] = ti.sin(half[k]) / half[k]
-                    cos_half[k] = ti.cos(half[k])
+                    sinc[k], cos_half[k] = half_turn_library(half[k])
     elif ti.abs(half) > SERIES_TURN:
-        sinc = ti.sin(half) / half
-        cos_half = ti.cos(half)
+        sinc, cos_half = half_turn_library(half)
     chord = v * dt * sinc
     heading = th + omega * dt
     heading = heading - TWO_PI * ti.floor((heading + PI) * (1 / TWO_PI))
@@ -111,6 +109,12 @@ def arc_move(x, y, th, c, s, vl, vr, inv_wheel_base: ti.f32, dt: ti.f32, lanes: 
 SERIES_TURN = 0.5
 """Radians: up to this half-turn :func:`arc_move` sums the series (their next terms,
 h^10 / 11! and h^10 / 10!, are below 3e-10 there); beyond it, the library's sin and cos."""
+
+
+@ti.func
+def half_turn_library(h: ti.f32):
+    """(sin(h) / h, cos(h)) from the library, for a half-turn beyond SERIES_TURN."""
+    return ti.sin(h) / h, ti.cos(h)
 
 
 @ti.func

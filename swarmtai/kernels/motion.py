@@ -21,16 +21,24 @@ wheel_speed = ti.func(layout.wheel_speed)
 
 
 @ti.func
-def actuate(A: ti.template(), C: ti.template(), me: i32, cur: i32):
+def wheel_commands(o_left, o_right, o_stop, vmax: f32):
     """Step 3, actuate (§3.1): ``vl = (2 o0 - 1) vmax``, ``vr = (2 o1 - 1) vmax``; a stop
-    output ``o2`` above STOP_THRESHOLD sets both to 0. Returns (vl, vr)."""
-    vl = ti.cast(0.0, f32)
-    vr = ti.cast(0.0, f32)
+    output ``o2`` above STOP_THRESHOLD sets both to 0. Elementwise on one robot's outputs or a
+    swarm's lanes. Returns (vl, vr)."""
+    moves = o_stop <= STOP_THRESHOLD
+    return ti.select(moves, wheel_speed(o_left, vmax), 0.0), ti.select(
+        moves, wheel_speed(o_right, vmax), 0.0
+    )
+
+
+@ti.func
+def actuate(A: ti.template(), C: ti.template(), me: i32, cur: i32):
+    """Step 3 for the robot whose node values start at ``me`` (:func:`wheel_commands` of its
+    three outputs). Returns (vl, vr)."""
     out = me + cur * C.lanes  # output o's value: out + 2 (n_inputs + o) lanes
-    if value(A, out + 2 * (C.n_inputs + 2) * C.lanes) <= STOP_THRESHOLD:
-        vl = wheel_speed(value(A, out + 2 * C.n_inputs * C.lanes), C.vmax)
-        vr = wheel_speed(value(A, out + 2 * (C.n_inputs + 1) * C.lanes), C.vmax)
-    return vl, vr
+    o_left = value(A, out + 2 * C.n_inputs * C.lanes)
+    o_right = value(A, out + 2 * (C.n_inputs + 1) * C.lanes)
+    return wheel_commands(o_left, o_right, value(A, out + 2 * (C.n_inputs + 2) * C.lanes), C.vmax)
 
 
 @ti.func
@@ -49,6 +57,13 @@ def propose_move(
     """Step 4, propose move: the exact arc of the differential drive (docs/model.md), kept in
     the scratch slots with the wheel speeds and the start position until collide and apply."""
     qx, qy, qth = arc_move(px, py, th, c, s, vl, vr, C.inv_wheel_base, C.dt, False)
+    keep_proposal(S, r, px, py, vl, vr, qx, qy, qth)
+
+
+@ti.func
+def keep_proposal(S: ti.template(), r: i32, px, py, vl, vr, qx, qy, qth):
+    """Robot ``r``'s proposed move in its scratch slots, with its start position and wheel
+    speeds, until collide and apply."""
     S.oldx[r] = px
     S.oldy[r] = py
     S.vl[r] = vl
@@ -110,21 +125,16 @@ def act_swarm(
                 trace_network(A, C, w, r, t)
     out = world_vectors(C, w) + 2 * C.n_inputs + t % 2  # output 0's vector
     o_left, o_right, o_stop = A.values[out], A.values[out + 2], A.values[out + 4]
-    moves = ti.select(living_lanes(C, S), ti.select(o_stop <= STOP_THRESHOLD, 1, 0), 0)
-    vl = ti.select(moves, wheel_speed(o_left, C.vmax), 0.0)
-    vr = ti.select(moves, wheel_speed(o_right, C.vmax), 0.0)
+    left, right = wheel_commands(o_left, o_right, o_stop, C.vmax)
+    living = living_lanes(C, S)
+    vl = ti.select(living, left, 0.0)  # the dead stay
+    vr = ti.select(living, right, 0.0)
     x, y, th = lanes(S.x), lanes(S.y), lanes(S.th)
     qx, qy, qth = arc_move(
         x, y, th, lanes(S.cos), lanes(S.sin), vl, vr, C.inv_wheel_base, C.dt, True
     )
     for r in ti.static(range(LANES)):
-        S.oldx[r] = x[r]
-        S.oldy[r] = y[r]
-        S.vl[r] = vl[r]
-        S.vr[r] = vr[r]
-        S.qx[r] = qx[r]
-        S.qy[r] = qy[r]
-        S.qth[r] = qth[r]
+        keep_proposal(S, r, x[r], y[r], vl[r], vr[r], qx[r], qy[r], qth[r])
 
 
 @ti.func

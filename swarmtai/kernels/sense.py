@@ -23,7 +23,8 @@ reading_scale = ti.func(layout.reading_scale)
 
 @ti.func
 def reading(value, full):
-    """:func:`swarmtai.sim.layout.reading`, composed from the same two functions."""
+    """:func:`swarmtai.sim.layout.reading`, composed from the same two functions (as a
+    ``ti.func`` of its own: Taichi warns when a ``ti.func`` calls plain Python functions)."""
     return scaled_reading(value, reading_scale(full))
 
 

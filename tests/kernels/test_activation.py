@@ -2,8 +2,34 @@
 arithmetic, so that a swarm's lanes run it as vector code. Checked against float64 truth, at its
 edges, and for giving a lone robot's scalar the same bits as a swarm's vector lane."""
 
+import functools
+
 import numpy as np
 import pytest
+
+
+@functools.cache
+def _kernel(element: object):
+    """One kernel body for scalars (ti.f32) and for vectors of lanes (LaneVector), built and
+    compiled once per element type, not per call."""
+    import taichi as ti
+
+    from swarmtai.kernels.activation import exp_nonpositive, squash
+
+    @ti.kernel
+    def run(
+        x: ti.types.ndarray(dtype=element, ndim=1),
+        out: ti.types.ndarray(dtype=element, ndim=1),
+        c: ti.i32,
+        e: ti.i32,
+    ):
+        for i in range(x.shape[0]):
+            if e:
+                out[i] = exp_nonpositive(x[i])
+            else:
+                out[i] = squash(c, x[i])
+
+    return run
 
 
 def _run(x: np.ndarray, code: int | None, vector: bool) -> np.ndarray:
@@ -11,36 +37,19 @@ def _run(x: np.ndarray, code: int | None, vector: bool) -> np.ndarray:
     as vectors of LANES lanes."""
     import taichi as ti
 
-    from swarmtai.kernels.activation import exp_nonpositive, squash
     from swarmtai.kernels.network import LANES, LaneVector
-
-    def kernel(element):  # one body for scalars and for vectors of lanes
-        @ti.kernel
-        def run(
-            x: ti.types.ndarray(dtype=element, ndim=1),
-            out: ti.types.ndarray(dtype=element, ndim=1),
-            c: ti.i32,
-            e: ti.i32,
-        ):
-            for i in range(x.shape[0]):
-                if e:
-                    out[i] = exp_nonpositive(x[i])
-                else:
-                    out[i] = squash(c, x[i])
-
-        return run
 
     x32 = np.ascontiguousarray(x, np.float32)
     flags = (0 if code is None else code, int(code is None))
     if not vector:
         out = np.zeros_like(x32)
-        kernel(ti.f32)(x32, out, *flags)
+        _kernel(ti.f32)(x32, out, *flags)
         return out
     n = -(-len(x32) // LANES) * LANES
     padded = np.zeros(n, np.float32)
     padded[: len(x32)] = x32
     out = np.zeros((n // LANES, LANES), np.float32)
-    kernel(LaneVector)(padded.reshape(-1, LANES), out, *flags)
+    _kernel(LaneVector)(padded.reshape(-1, LANES), out, *flags)
     return out.ravel()[: len(x32)]
 
 
