@@ -29,6 +29,14 @@ STATE_KEYS, STATE_WINDOWS = 1, 2
 """The bits of the compile-time ``states``: which accumulators of swarmtai.sim.states the record
 step keeps (0: none, the evolution of the paper's own behaviours pays nothing for them)."""
 
+INSIDE_MARGIN = 1.0e-4
+"""Metres: a robot whose centre is nearer the station's than ``station_radius -
+station_ray_start`` minus this starts every station ray inside the station, each ray's own
+float32 test included (its origin is at most that far from the station's centre, up to a
+rounding far below the margin), so every sector reads 0 without a ray cast (sense). Remove the
+margin and a ray starting on the station's edge may round either way; make the threshold the
+station's radius and tests/sim/test_sensors.py fails (rays that start outside and point away
+see nothing)."""
 FAR_SQ = 1.0e30
 """A squared distance beyond any arena's (the station's search for the nearest robot)."""
 N_OUT = layout.SHARING.n_outputs
@@ -79,6 +87,7 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "obs_scale",
         "rob_scale",
         "sta_scale",
+        "energy_scale",
         "emax",
         "drain_idle",
         "drain_motor",
@@ -90,6 +99,7 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "obs_reach_sq",
         "rob_reach_sq",
         "sta_reach",
+        "sta_inside_sq",
         "count_sq",
         "charge_distance_sq",
         "wall_slide",
@@ -150,6 +160,7 @@ def kernel_constants(A, n_robots, grid, swarm, states):
         "obs_scale": layout.reading_scale(obs_range),
         "rob_scale": layout.reading_scale(rob_range),
         "sta_scale": layout.reading_scale(sta_range),
+        "energy_scale": layout.reading_scale(p["energy_max"]),  # float64, as the energy
         "emax": p["energy_max"],
         "drain_idle": p["drain_idle"],
         "drain_motor": p["drain_motor"],
@@ -163,6 +174,9 @@ def kernel_constants(A, n_robots, grid, swarm, states):
         "obs_reach_sq": (2.0 * rad + obs_range) * (2.0 * rad + obs_range),
         "rob_reach_sq": (2.0 * rad + rob_range) * (2.0 * rad + rob_range),
         "sta_reach": sta_start + sta_range + sta_radius,
+        # a robot centre nearer the station's than this starts every station ray inside it
+        # (sense: all read 0 without casting the 32 rays a robot on the station casts)
+        "sta_inside_sq": ti.max(sta_radius - sta_start - INSIDE_MARGIN, 0.0) ** 2,
         "count_sq": count_range * count_range,
         "charge_distance_sq": ti.cast(p["charge_distance"] * p["charge_distance"], f32),
         "wall_slide": f("wall_slide"),

@@ -71,13 +71,14 @@ def sense(
 ):
     """Sense (paper §3.1, §4.1): write robot ``r``'s readings into its input slots (``me``:
     :func:`robot_values`): ray-cast obstacle and robot rings, then the count sensor
-    (aggregation) or, with the energy model, the station ring, energy and charging flag; a
-    ring reads
-    ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's centre
-    and see only the station, which nothing occludes (the original's
-    ``setChargingStationSensor``); the charging flag is +1 while the station holds the robot
-    (``charging_input = selected``, the original's ``isCharging``) or if the last station step
-    charged it (``charged``)."""
+    (aggregation) or, with the energy model, the station ring, energy and charging flag; a ring
+    reads ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's
+    centre and see only the station, which nothing occludes (the original's
+    ``setChargingStationSensor``); within ``sta_inside_sq`` of the station's centre every such
+    ray starts inside it and reads 0, so none is cast (the readings are the same:
+    :data:`~swarmtai.kernels.constants.INSIDE_MARGIN`). The charging flag is +1 while the
+    station holds the robot (``charging_input = selected``, the original's ``isCharging``) or if
+    the last station step charged it (``charged``)."""
     obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
     rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
     # walls, only when one is within the obstacle sensor's reach
@@ -112,11 +113,14 @@ def sense(
         set_input(A, C, me, ROBOT + k, scaled_reading(rob[k], C.rob_scale))
     if ti.static(energy):
         sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
-        if px * px + py * py < C.sta_reach * C.sta_reach:
+        p_sq = px * px + py * py
+        if p_sq < C.sta_inside_sq:  # every ray starts inside the station: every sector reads 0
+            sta = ti.Vector([0.0] * SECTORS, dt=f32)
+        elif p_sq < C.sta_reach * C.sta_reach:
             cast_ring(sta, A.rays, C.sta_ring, c, s, px, py, C.sta_start, 0.0, 0.0)
         for k in ti.static(range(SECTORS)):
             set_input(A, C, me, STATION + k, scaled_reading(sta[k], C.sta_scale))
-        set_input(A, C, me, ENERGY, ti.cast(reading(S.energy[r], C.emax), f32))
+        set_input(A, C, me, ENERGY, ti.cast(scaled_reading(S.energy[r], C.energy_scale), f32))
         flag = W_OWNER if C.charging_input == INPUT_SELECTED else W_CHARGED
         charging = ti.cast(S.world[flag], i32) == r
         set_input(A, C, me, CHARGING, 1.0 if charging else -1.0)

@@ -91,3 +91,17 @@ def test_dead_robots_do_not_sense(make_sim) -> None:
     assert np.all(np.isfinite(res.trace.inputs[0, 0, 1999]))
     assert np.all(np.isnan(res.trace.inputs[0, 0, 2000]))
     assert np.all(np.isnan(res.trace.outputs[0, 0, 2000]))
+
+
+def test_station_rays_from_inside_the_station(make_sim) -> None:
+    """Station rays start 0.01 m from the robot's centre and read 0 from inside the station
+    (radius 0.04). At 0.029 m from its centre every ray starts within 0.039 m of it: all eight
+    sectors read -1. At 0.035 m, facing straight away, a ray at angle phi from the heading
+    starts 0.035^2 + 0.01^2 + 0.0007 cos(phi) from the centre, outside the station for
+    cos(phi) > 0.393 (phi < 66.9 deg), and points away from it (a miss); sectors 0, 1 and 7
+    (rays at up to 61.9 deg) read +1, the other five start inside and read -1."""
+    near = sense(make_sim, "sharing", [(0.029, 0.0, 0.0)], FAR_SHARE)
+    assert np.array_equal(near[0, STATION : STATION + 8], [-1.0] * 8)
+    edge = sense(make_sim, "sharing", [(0.035, 0.0, 0.0)], FAR_SHARE)
+    expected = [1.0, 1.0, -1.0, -1.0, -1.0, -1.0, -1.0, 1.0]
+    assert np.array_equal(edge[0, STATION : STATION + 8], expected)
