@@ -19,6 +19,36 @@ ATAN_ERROR = 2.0e-5
 tests/kernels/test_windows.py)."""
 
 
+SIN_POLY = (-1.9515295891e-4, 8.3321608736e-3, -1.6666654611e-1)
+"""sin(r) ~ r + r z (s2 + z (s1 + z s0)), z = r^2, on [-pi/4, pi/4] (Cephes' ``sinf``)."""
+COS_POLY = (2.443315711809948e-5, -1.388731625493765e-3, 4.166664568298827e-2)
+"""cos(r) ~ 1 - z / 2 + z^2 (c2 + z (c1 + z c0)) on [-pi/4, pi/4] (Cephes' ``cosf``)."""
+HALF_PI_PARTS = (1.5703125, 4.837512969970703125e-4, 7.54978995489188216e-8)
+"""pi / 2 in three parts (Cephes): the first two have few bits, so ``n`` times them is exact for
+the quarter turns ``n`` of any heading up to 8192 rad (poses files allow 1000)."""
+SINCOS_ERROR = 1.0e-7
+"""The most :func:`cos_sin` may be off cos and sin for headings up to 1000 rad (measured 9.2e-8;
+the library's float32 ``cosf`` 6.9e-8; tests/kernels/test_geometry.py)."""
+
+
+@ti.func
+def cos_sin(x):
+    """(cos x, sin x), elementwise on a scalar or a vector (Cephes' ``sinf`` and ``cosf`` as
+    arithmetic): x = n pi/2 + r with n = round(2 x / pi), both polynomials of r, and the pair
+    chosen and signed by the quarter turn n mod 4. On a swarm's vector of headings it is one
+    vector evaluation instead of two library calls per robot (docs/performance.md); each lane
+    computes what a scalar heading computes, so the layouts stay bit-identical."""
+    n = ti.floor(x * (2 / PI) + 0.5)
+    r = ((x - n * HALF_PI_PARTS[0]) - n * HALF_PI_PARTS[1]) - n * HALF_PI_PARTS[2]
+    z = r * r
+    sin_r = r + r * z * (SIN_POLY[2] + z * (SIN_POLY[1] + z * SIN_POLY[0]))
+    cos_r = 1.0 - 0.5 * z + z * z * (COS_POLY[2] + z * (COS_POLY[1] + z * COS_POLY[0]))
+    q = ti.cast(n, ti.i32) & 3
+    s = ti.select(q == 0, sin_r, ti.select(q == 1, cos_r, ti.select(q == 2, -sin_r, -cos_r)))
+    c = ti.select(q == 0, cos_r, ti.select(q == 1, -sin_r, ti.select(q == 2, -cos_r, sin_r)))
+    return c, s
+
+
 @ti.func
 def ray_disc(ox: ti.f32, oy: ti.f32, ux: ti.f32, uy: ti.f32, cx: ti.f32, cy: ti.f32, r_sq: ti.f32):
     """Distance along ray (o, u) to the disc (c, sqrt(r_sq)); 0 from inside; BIG on a miss."""

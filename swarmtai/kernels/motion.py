@@ -12,7 +12,7 @@ import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
 from swarmtai.kernels.network import LANES, living_lanes, robot_values, value, world_vectors
-from swarmtai.kernels.state import LOCAL_ROBOTS
+from swarmtai.kernels.state import LOCAL_ROBOTS, lanes
 from swarmtai.sim.layout import STOP_THRESHOLD
 
 f32, i32 = ti.f32, ti.i32
@@ -135,12 +135,6 @@ def act_swarm(
     )
     for r in ti.static(range(LANES)):
         keep_proposal(S, r, x[r], y[r], vl[r], vr[r], qx[r], qy[r], qth[r])
-
-
-@ti.func
-def lanes(column: ti.template()):
-    """A thread-local state's column as one vector of LOCAL_ROBOTS lanes."""
-    return ti.Vector([column[r] for r in ti.static(range(LOCAL_ROBOTS))], dt=f32)
 
 
 @ti.func

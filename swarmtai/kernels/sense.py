@@ -7,11 +7,11 @@ import taichi as ti
 
 import swarmtai.sim.layout as layout
 from swarmtai.kernels.constants import INPUT_SELECTED
-from swarmtai.kernels.geometry import ray_walls
+from swarmtai.kernels.geometry import cos_sin, ray_walls
 from swarmtai.kernels.grid import cell_robot, cell_robots, neighbour_cells
 from swarmtai.kernels.network import robot_values, set_input
 from swarmtai.kernels.rings import cast_ring
-from swarmtai.kernels.state import W_CHARGED, W_OWNER
+from swarmtai.kernels.state import LOCAL_ROBOTS, W_CHARGED, W_OWNER, lanes
 from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
 from swarmtai.sim.layout import OBSTACLE as OBS
 
@@ -44,15 +44,30 @@ def perceive(
     sensing: i32,
     energy: ti.template(),
 ):
-    """Step 1 for robot ``r``: its heading's cos and sin (the step's one pair of trigonometric
-    calls; the move uses them too) and, if it lives and the step is a sensor update
-    (``sensing``), its readings, from the poses at the start of the step."""
-    c = ti.cos(S.th[r])
-    s = ti.sin(S.th[r])
+    """Step 1 for robot ``r``: if it lives and the step is a sensor update (``sensing``), its
+    readings, from the poses at the start of the step and its heading's cos and sin
+    (:func:`orient` or :func:`orient_swarm` first)."""
+    if S.death[r] < 0 and sensing:
+        sense(A, C, S, w, r, S.x[r], S.y[r], S.cos[r], S.sin[r], robot_values(C, w, r), energy)
+
+
+@ti.func
+def orient(S: ti.template(), r: i32):
+    """Robot ``r``'s heading's cos and sin into ``S.cos``, ``S.sin``: the step's one
+    trigonometry (sensing and the move use them)."""
+    c, s = cos_sin(S.th[r])
     S.cos[r] = c
     S.sin[r] = s
-    if S.death[r] < 0 and sensing:
-        sense(A, C, S, w, r, S.x[r], S.y[r], c, s, robot_values(C, w, r), energy)
+
+
+@ti.func
+def orient_swarm(S: ti.template()):
+    """:func:`orient` for all LOCAL_ROBOTS lanes of a thread-local state at once (one vector
+    :func:`~swarmtai.kernels.geometry.cos_sin`; each lane as :func:`orient` computes it)."""
+    c, s = cos_sin(lanes(S.th))
+    for r in ti.static(range(LOCAL_ROBOTS)):
+        S.cos[r] = c[r]
+        S.sin[r] = s[r]
 
 
 @ti.func

@@ -135,6 +135,12 @@ def world_state(A, w, local):
 
 
 @ti.func
+def lanes(column: ti.template()):
+    """A thread-local state's column as one vector of LOCAL_ROBOTS lanes."""
+    return ti.Vector([column[r] for r in ti.static(range(LOCAL_ROBOTS))], dt=f32)
+
+
+@ti.func
 def copy_state(dst: ti.template(), src: ti.template(), n_robots: i32):
     """Copy a world's whole state (its ``n_robots`` robots, world slots and statistics)."""
     for c in ti.static(range(len(ROBOT_COLUMNS))):

@@ -38,7 +38,7 @@ from swarmtai.kernels.network import (
     world_vectors,
 )
 from swarmtai.kernels.record import record, record_settled
-from swarmtai.kernels.sense import is_sensor_step, perceive
+from swarmtai.kernels.sense import is_sensor_step, orient, orient_swarm, perceive
 from swarmtai.kernels.state import (
     ALIVE,
     N_STATS,
@@ -101,6 +101,7 @@ def control(
     layout and large swarms): perceive, network, actuate, propose move."""
     sensing = is_sensor_step(C, t)
     g = w // C.n_trials
+    orient(S, r)
     perceive(A, C, S, w, r, sensing, energy)
     if S.death[r] < 0:
         me = robot_values(C, w, r)
@@ -129,6 +130,7 @@ def control_swarm(
     moves are only proposed."""
     sensing = is_sensor_step(C, t)
     g = w // C.n_trials
+    orient_swarm(S)
     for r in range(C.n_robots):
         perceive(A, C, S, w, r, sensing, energy)
     if sensing or C.every_step:
