@@ -1,6 +1,8 @@
 """Geometry helpers of the fused step (docs/model.md), in float32.
 
-They mirror :mod:`swarmtai.sim.reference` one for one; see there for the plain-Python form.
+They mirror :mod:`swarmtai.sim.reference` one for one (see there for the plain-Python form),
+except :func:`cos_sin`, the heading's cosine and sine as arithmetic, where the reference takes
+NumPy's float64 ``cos`` and ``sin``.
 """
 
 import taichi as ti
