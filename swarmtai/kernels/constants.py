@@ -36,7 +36,7 @@ float32 test included (its origin is at most that far from the station's centre,
 rounding far below the margin), so every sector reads 0 without a ray cast (sense). Remove the
 margin and a ray starting on the station's edge may round either way; make the threshold the
 station's radius and tests/sim/test_sensors.py fails (rays that start outside and point away
-see nothing)."""
+see nothing). ``sta_inside_sq`` is that distance squared (0 when it is negative)."""
 FAR_SQ = 1.0e30
 """A squared distance beyond any arena's (the station's search for the nearest robot)."""
 N_OUT = layout.SHARING.n_outputs
@@ -174,8 +174,6 @@ def kernel_constants(A, n_robots, grid, swarm, states):
         "obs_reach_sq": (2.0 * rad + obs_range) * (2.0 * rad + obs_range),
         "rob_reach_sq": (2.0 * rad + rob_range) * (2.0 * rad + rob_range),
         "sta_reach": sta_start + sta_range + sta_radius,
-        # a robot centre nearer the station's than this starts every station ray inside it
-        # (sense: all read 0 without casting the 32 rays a robot on the station casts)
         "sta_inside_sq": ti.max(sta_radius - sta_start - INSIDE_MARGIN, 0.0) ** 2,
         "count_sq": count_range * count_range,
         "charge_distance_sq": ti.cast(p["charge_distance"] * p["charge_distance"], f32),

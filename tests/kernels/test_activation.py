@@ -7,6 +7,8 @@ import functools
 import numpy as np
 import pytest
 
+from tests.kernels.lanes import run_elementwise
+
 
 @functools.cache
 def _kernel(element: object):
@@ -35,22 +37,8 @@ def _kernel(element: object):
 def _run(x: np.ndarray, code: int | None, vector: bool) -> np.ndarray:
     """exp_nonpositive (``code`` None) or squash(code, .) of every x, in float32, as scalars or
     as vectors of LANES lanes."""
-    import taichi as ti
-
-    from swarmtai.kernels.network import LANES, LaneVector
-
-    x32 = np.ascontiguousarray(x, np.float32)
     flags = (0 if code is None else code, int(code is None))
-    if not vector:
-        out = np.zeros_like(x32)
-        _kernel(ti.f32)(x32, out, *flags)
-        return out
-    n = -(-len(x32) // LANES) * LANES
-    padded = np.zeros(n, np.float32)
-    padded[: len(x32)] = x32
-    out = np.zeros((n // LANES, LANES), np.float32)
-    _kernel(LaneVector)(padded.reshape(-1, LANES), out, *flags)
-    return out.ravel()[: len(x32)]
+    return run_elementwise(_kernel, x, 1, *flags, vector=vector)[0]
 
 
 def test_the_exponential_is_within_one_rounding_of_the_truth(taichi_cpu) -> None:

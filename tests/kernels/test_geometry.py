@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 
+from tests.kernels.lanes import run_elementwise
+
 
 @functools.cache
 def _kernel(element: object):
@@ -31,22 +33,9 @@ def _kernel(element: object):
 
 
 def _run(x: np.ndarray, vector: bool) -> tuple[np.ndarray, np.ndarray]:
-    import taichi as ti
-
-    from swarmtai.kernels.network import LANES, LaneVector
-
-    x32 = np.ascontiguousarray(x, np.float32)
-    if not vector:
-        c, s = np.zeros_like(x32), np.zeros_like(x32)
-        _kernel(ti.f32)(x32, c, s)
-        return c, s
-    n = -(-len(x32) // LANES) * LANES
-    padded = np.zeros(n, np.float32)
-    padded[: len(x32)] = x32
-    c = np.zeros((n // LANES, LANES), np.float32)
-    s = np.zeros_like(c)
-    _kernel(LaneVector)(padded.reshape(-1, LANES), c, s)
-    return c.ravel()[: len(x32)], s.ravel()[: len(x32)]
+    """(cos, sin) of every x in float32, as scalars or as vectors of LANES lanes."""
+    c, s = run_elementwise(_kernel, x, 2, vector=vector)
+    return c, s
 
 
 def test_cos_sin_are_within_float32_precision_of_the_truth(taichi_cpu) -> None:
