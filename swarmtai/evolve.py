@@ -21,11 +21,8 @@ resumed run continues exactly as if it had never stopped.
 
 from __future__ import annotations
 
-import contextlib
-import signal
-import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -37,6 +34,7 @@ from swarmtai.behaviours.values import from_arrays, to_arrays
 from swarmtai.config import Config
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evaluation import evaluate_phenotypes
+from swarmtai.interrupt import deferred_interrupt
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome
 from swarmtai.neat.phenotype import compile_genome
@@ -120,23 +118,6 @@ class PhaseTimer:
         now = time.perf_counter()
         self.seconds[phase] = self.seconds.get(phase, 0.0) + now - self.clock
         self.clock = now
-
-
-@contextlib.contextmanager
-def deferred_interrupt() -> Iterator[None]:
-    """Hold back Ctrl-C (SIGINT) while a generation's files are written, then deliver it, so an
-    interrupted run always stops between two complete generations."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if caught:
-        raise KeyboardInterrupt
 
 
 TRIALS, POST_TRIALS, TRAJECTORY = 0, 1, 2

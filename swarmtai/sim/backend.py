@@ -11,6 +11,7 @@ import io
 import os
 
 from swarmtai.errors import SwarmtaiError
+from swarmtai.interrupt import deferred_interrupt
 
 ARCHS = ("cpu", "cuda", "vulkan")
 _current: str | None = None
@@ -31,7 +32,7 @@ def init(arch: str = "cpu") -> None:
     try:
         # ti.init prints "[Taichi] Starting on arch=..." unconditionally: keep stdout clean
         # for --json output.
-        with contextlib.redirect_stdout(io.StringIO()):
+        with contextlib.redirect_stdout(io.StringIO()), deferred_interrupt():
             ti.init(
                 arch=getattr(ti, arch),
                 enable_fallback=False,

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.interrupt import deferred_interrupt
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
 from swarmtai.sim import backend, held, layout
 from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
@@ -177,7 +178,8 @@ class TaichiSimulator:
         between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same);
         ``states`` asks for the sampled sensor-effector states (:mod:`swarmtai.sim.states`)."""
         backend.init(arch)
-        from swarmtai.kernels import launch  # imported after ti.init, on first use
+        with deferred_interrupt():  # Taichi's Python layer builds the kernel's argument types
+            from swarmtai.kernels import launch  # imported after ti.init, on first use
 
         if layout not in ("auto", "world", "robot"):
             raise ValueError(f"unknown layout {layout!r}")
@@ -197,7 +199,8 @@ class TaichiSimulator:
         self._every_step = int(not held_steps)
         self.states = states
         self._state_buffers: dict[str, Any] = {}
-        self._untraced = self._trace_arrays(1, 1, 1, trace=False)
+        with deferred_interrupt():
+            self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
         self, worlds: int, robots: int, nodes: int, samples: int, cells: int
@@ -227,7 +230,20 @@ class TaichiSimulator:
         trace: bool = False,
     ) -> SimResult:
         """Simulate every genome in every trial. ``poses`` is (T, R, 3), the same T trials for
-        every genome, or (G, T, R, 3), each genome's own trials (see :func:`world_poses`)."""
+        every genome, or (G, T, R, 3), each genome's own trials (see :func:`world_poses`).
+        A Ctrl-C arrives when the batch is done, never inside Taichi's Python layer
+        (:mod:`swarmtai.interrupt`)."""
+        with deferred_interrupt():
+            return self._simulate(phenotypes, poses, steps=steps, trace=trace)
+
+    def _simulate(
+        self,
+        phenotypes: Sequence[Phenotype] | PhenotypeBatch,
+        poses: npt.NDArray[np.float64],
+        *,
+        steps: int | None,
+        trace: bool,
+    ) -> SimResult:
         batch = phenotypes if isinstance(phenotypes, PhenotypeBatch) else flatten(phenotypes)
         p, spec = self.params, self.spec
         if batch.n_inputs != spec.n_inputs or batch.n_outputs != spec.n_outputs:
