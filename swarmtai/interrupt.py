@@ -15,6 +15,7 @@ next. Two places must not be cut there:
 block ends, to whatever handler was in place before (the default one raises
 ``KeyboardInterrupt``; an outer :func:`deferred_interrupt` records it in turn; a sweep's handler
 stops the sweep). It does nothing outside the main thread, where Python delivers no signal.
+As a decorator (``@deferred_interrupt()``) it holds the signal over each call of a function.
 """
 
 from __future__ import annotations

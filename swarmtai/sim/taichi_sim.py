@@ -156,6 +156,7 @@ class TaichiSimulator:
     """Simulates batches of phenotypes in one kind of world (a :class:`WorldSpec`, or a task
     holding one) with the Taichi step kernel."""
 
+    @deferred_interrupt()  # Taichi's Python layer: the kernel's argument types, first arrays
     def __init__(
         self,
         world: WorldSpec | HasWorldSpec,
@@ -178,8 +179,7 @@ class TaichiSimulator:
         between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same);
         ``states`` asks for the sampled sensor-effector states (:mod:`swarmtai.sim.states`)."""
         backend.init(arch)
-        with deferred_interrupt():  # Taichi's Python layer builds the kernel's argument types
-            from swarmtai.kernels import launch  # imported after ti.init, on first use
+        from swarmtai.kernels import launch  # imported after ti.init, on first use
 
         if layout not in ("auto", "world", "robot"):
             raise ValueError(f"unknown layout {layout!r}")
@@ -199,8 +199,7 @@ class TaichiSimulator:
         self._every_step = int(not held_steps)
         self.states = states
         self._state_buffers: dict[str, Any] = {}
-        with deferred_interrupt():
-            self._untraced = self._trace_arrays(1, 1, 1, trace=False)
+        self._untraced = self._trace_arrays(1, 1, 1, trace=False)
 
     def _buffers_for(
         self, worlds: int, robots: int, nodes: int, samples: int, cells: int
@@ -221,6 +220,7 @@ class TaichiSimulator:
         self._buffers = b
         return b
 
+    @deferred_interrupt()
     def run(
         self,
         phenotypes: Sequence[Phenotype] | PhenotypeBatch,
@@ -233,17 +233,6 @@ class TaichiSimulator:
         every genome, or (G, T, R, 3), each genome's own trials (see :func:`world_poses`).
         A Ctrl-C arrives when the batch is done, never inside Taichi's Python layer
         (:mod:`swarmtai.interrupt`)."""
-        with deferred_interrupt():
-            return self._simulate(phenotypes, poses, steps=steps, trace=trace)
-
-    def _simulate(
-        self,
-        phenotypes: Sequence[Phenotype] | PhenotypeBatch,
-        poses: npt.NDArray[np.float64],
-        *,
-        steps: int | None,
-        trace: bool,
-    ) -> SimResult:
         batch = phenotypes if isinstance(phenotypes, PhenotypeBatch) else flatten(phenotypes)
         p, spec = self.params, self.spec
         if batch.n_inputs != spec.n_inputs or batch.n_outputs != spec.n_outputs:
