@@ -31,6 +31,7 @@ import errno
 import hashlib
 import io
 import json
+import lzma
 import os
 import re
 import signal
@@ -46,7 +47,16 @@ import numpy.typing as npt
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
 from swarmtai.neat.genome import Genome
-from swarmtai.neat.genome_json import genome_to_dict, load_genome
+from swarmtai.neat.genome_json import genome_from_dict, genome_to_dict, load_genome
+from swarmtai.packed import (
+    MANIFEST,
+    PACKED_FILES,
+    is_packed,
+    read_manifest,
+    read_packed_best,
+    read_packed_checkpoint_text,
+    read_packed_population,
+)
 
 CHECKPOINT_FORMAT = "swarmtai-checkpoint/1"
 RUN_FORMAT = "swarmtai-run/1"
@@ -86,7 +96,7 @@ def read_npz(path: Path) -> dict[str, npt.NDArray[Any]]:
     try:
         with np.load(path, allow_pickle=False) as z:
             return {k: z[k] for k in z.files}
-    except (ValueError, zipfile.BadZipFile, EOFError) as exc:
+    except (ValueError, zipfile.BadZipFile, EOFError, lzma.LZMAError) as exc:
         raise SwarmtaiError(f"cannot read {path}: not a valid .npz file") from exc
     except OSError as exc:
         raise SwarmtaiError(f"cannot read {path}: {exc.strerror or exc}") from exc
@@ -203,12 +213,19 @@ CHECKPOINT_FIELDS = tuple(f for f in Checkpoint.__dataclass_fields__ if f != "sc
 
 def read_checkpoint(run_dir: Path) -> Checkpoint | None:
     """The checkpoint, None if the run never finished a generation; corrupt -> SwarmtaiError.
-    Its fields are as stored (JSON types); :func:`validate_resume` checks them."""
+    Its fields are as stored (JSON types); :func:`validate_resume` checks them. A packed run's
+    is read from its packed copy (:mod:`swarmtai.packed`)."""
     path = run_dir / CHECKPOINT
-    if not path.exists():
-        return None
     try:
-        obj = json.loads(path.read_text(encoding="utf-8"))
+        if is_packed(run_dir):
+            text = read_packed_checkpoint_text(run_dir)
+            if text is None:
+                return None
+        elif not path.exists():
+            return None
+        else:
+            text = path.read_text(encoding="utf-8")
+        obj = json.loads(text)
     except (OSError, ValueError, RecursionError) as exc:
         raise SwarmtaiError(f"corrupt checkpoint {path}: {type(exc).__name__}") from exc
     if not isinstance(obj, dict) or obj.get("format") != CHECKPOINT_FORMAT:
@@ -280,6 +297,15 @@ class Run:
     _fitness_complexity: list[tuple[npt.NDArray[Any], npt.NDArray[Any]]] | None = field(
         default=None, repr=False, compare=False
     )
+    _packed: list[dict[str, npt.NDArray[Any]]] | None = field(
+        default=None, repr=False, compare=False
+    )
+    """A packed run's population arrays, read once (:mod:`swarmtai.packed`)."""
+
+    @property
+    def packed(self) -> bool:
+        """Whether the run is stored packed (docs/evolution.md, "Packed runs")."""
+        return is_packed(self.path)
 
     @property
     def generations(self) -> int:
@@ -317,7 +343,13 @@ class Run:
 
     def population(self, generation: int) -> dict[str, npt.NDArray[Any]]:
         """fitness, score, complexity and behaviour_<name> of one generation's individuals."""
-        return read_npz(population_path(self.path, generation))
+        if not self.packed:
+            return read_npz(population_path(self.path, generation))
+        if self._packed is None:
+            self._packed = read_packed_population(self.path)
+        if not 0 <= generation < len(self._packed):
+            raise SwarmtaiError(f"{self.path} holds no population of generation {generation}")
+        return dict(self._packed[generation])
 
     def fitness_complexity(self) -> list[tuple[npt.NDArray[Any], npt.NDArray[Any]]]:
         """Every generation's (fitness, complexity) arrays, read once and kept: the complexity
@@ -358,7 +390,12 @@ class Run:
         g = self.generations - 1 if generation is None else generation
         if not 0 <= g < self.generations:
             raise SwarmtaiError(f"{self.path} has generations 0..{self.generations - 1}, not {g}")
-        return load_genome(best_path(self.path, g))
+        if not self.packed:
+            return load_genome(best_path(self.path, g))
+        genomes = read_packed_best(self.path)
+        if g >= len(genomes):
+            raise SwarmtaiError(f"{self.path}: its packed best genomes stop before generation {g}")
+        return genome_from_dict(genomes[g])
 
 
 def read_config_file(run_dir: Path) -> dict[str, Any]:
@@ -465,7 +502,8 @@ def check_out_path(path: Path) -> None:
 
 def _owned_files(run_dir: Path) -> list[Path]:
     """Every file in ``run_dir`` that a run writes (the lock aside)."""
-    files = [run_dir / name for name in (CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING)]
+    names = (CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING, *PACKED_FILES)
+    files = [run_dir / name for name in names]
     files += [p for p in run_dir.glob(".*.tmp") if p.is_file()]
     for folder in ("population", "best"):
         if (run_dir / folder).is_dir():
@@ -526,6 +564,10 @@ def prepare_new_run(run_dir: Path, *, overwrite: bool, dry_run: bool = False) ->
         remove_run_files(run_dir)
 
 
+class RunInUseError(SwarmtaiError):
+    """Another process holds the run's lock."""
+
+
 class RunLock:
     """An advisory ``fcntl`` lock on ``RUN_DIR/.swarmtai.lock``, holding the owner's PID. A
     second process gets a one-line error naming the holder; the lock goes with the process."""
@@ -544,7 +586,7 @@ class RunLock:
             holder = os.read(fd, 64).decode("ascii", "replace").strip() or "unknown"
             os.close(fd)
             if exc.errno in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
-                raise SwarmtaiError(
+                raise RunInUseError(
                     f"{self.path.parent} is in use by process {holder}; wait for it to finish"
                 ) from None
             raise
@@ -615,11 +657,16 @@ def resumed_run(run_dir: Path) -> Iterator[OpenRun]:
     """The run in ``run_dir`` as it stands, to go on with: validated (:func:`validate_resume`)
     before its lock file is touched, so a damaged run is refused untouched, then locked. Under
     the lock it is validated again only if its checkpoint changed meanwhile (another process
-    finished a generation before this one got the lock)."""
+    finished a generation before this one got the lock). A packed run is unpacked under the
+    lock (:func:`swarmtai.compact.unpack_run`): a run goes on in the loose layout."""
     config, checkpoint = validate_resume(run_dir)
     with RunLock(run_dir):
         if read_checkpoint(run_dir) != checkpoint:
             config, checkpoint = validate_resume(run_dir)
+        if is_packed(run_dir):
+            from swarmtai.compact import unpack_run
+
+            unpack_run(run_dir)
         yield OpenRun(run_dir, config, checkpoint)
 
 
@@ -717,9 +764,7 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
             f"{run_dir / GENERATIONS} does not hold generations 0..{g} in order; "
             "the run's history is damaged, so it is not resumed"
         )
-    for i in range(g + 1):
-        read_npz(population_path(run_dir, i))
-        load_genome(best_path(run_dir, i))
+    _check_generation_files(run_dir, g)
     if checkpoint.archive_size > 0:
         stored = read_npz(run_dir / ARCHIVE)
         from swarmtai.behaviours import BEHAVIOURS
@@ -736,3 +781,26 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
     return config, checkpoint
+
+
+def _check_generation_files(run_dir: Path, g: int) -> None:
+    """Every population and best-genome file of generations 0..g parses: the loose files, or a
+    packed run's (it must hold exactly those generations)."""
+    if not is_packed(run_dir):
+        for i in range(g + 1):
+            read_npz(population_path(run_dir, i))
+            load_genome(best_path(run_dir, i))
+        return
+    stored = read_manifest(run_dir)["generations"]
+    populations = read_packed_population(run_dir)
+    genomes = read_packed_best(run_dir)
+    if not stored == len(populations) == len(genomes) == g + 1:
+        raise SwarmtaiError(
+            f"{run_dir / MANIFEST}: the packed run holds {len(populations)} populations and "
+            f"{len(genomes)} best genomes, its checkpoint needs {g + 1} of each"
+        )
+    for i, obj in enumerate(genomes):
+        try:
+            genome_from_dict(obj)
+        except SwarmtaiError as exc:
+            raise SwarmtaiError(f"{run_dir}: packed best genome {i}: {exc}") from exc
