@@ -367,6 +367,7 @@ def replay(
             generation = int(np.argmax(run.column("post_fitness")))
         genome = run.best_genome(generation)
         title = f"{config.preset or target.name} seed {config.run.seed}, generation {generation}"
+        trial_mean = config.run.trial_mean
     else:
         if generation is not None or use_best:
             raise SwarmtaiError("--generation and --best need a run directory")
@@ -375,6 +376,7 @@ def replay(
         task, params = get_task(task_name), SimParams()
         genome = load_genome(target)
         title = target.stem
+        trial_mean = "harmonic"
     check_genome(task, genome, target)
     if steps is not None:
         params = dataclasses.replace(params, steps=steps)
@@ -390,7 +392,9 @@ def replay(
     poses = random_poses(
         trials, task.n_robots, params, np.random.default_rng(seed), energy=task.energy
     )
-    summary = run_replay(genome, task, params, poses, rrd_path, arch=arch, title=title)
+    summary = run_replay(
+        genome, task, params, poses, rrd_path, arch=arch, title=title, trial_mean=trial_mean
+    )
     click.echo(
         f"replayed {title}: {plural(summary.trials, 'trial')} x {summary.steps} steps, fitness "
         f"{summary.fitness:.4f}; open with: rerun {rrd_path}"
@@ -414,6 +418,30 @@ def report(runs_dir: Path, out_dir: Path, unfinished: bool) -> None:
         raise SwarmtaiError(f"--out {out_dir} is a file, not a folder")
     written = write_report(runs_dir, out_dir, unfinished=unfinished)
     click.echo(f"wrote {len(written)} files to {out_dir} (see {out_dir / 'report.md'})")
+
+
+@cli.command()
+@click.argument("target", metavar="RUN_DIR|FOLDER", type=click.Path(path_type=Path))
+def pack(target: Path) -> None:
+    """Pack a run directory, or every run below FOLDER, into the packed layout: what the
+    report, the notebooks, replay --best and a resume need, in a few compressed files (scores
+    and behaviours rounded to float32; docs/evolution.md, "Packed runs"). A resume unpacks it."""
+    from swarmtai.compact import pack_run, run_dirs_below
+
+    runs = run_dirs_below(target)
+    before = sum(p.stat().st_size for run in runs for p in run.rglob("*") if p.is_file())
+    packed = [run for run in runs if pack_run(run)]
+    after = sum(p.stat().st_size for run in runs for p in run.rglob("*") if p.is_file())
+    skipped = len(runs) - len(packed)
+    click.echo(
+        f"packed {plural(len(packed), 'run')} ({before / 2**20:.1f} MiB -> "
+        f"{after / 2**20:.1f} MiB)"
+        + (
+            f"; {plural(skipped, 'run')} with no finished generation left as it is"
+            if skipped
+            else ""
+        )
+    )
 
 
 @cli.command()
@@ -494,6 +522,17 @@ def sweep(
 @click.option("--gpus-per-run", type=click.FloatRange(min=0.0), default=0.0, show_default=True)
 @click.option("--quiet", is_flag=True, help="No progress lines on stderr.")
 @click.option("--json", "as_json", is_flag=True, help="Print the sweep's rows and verdicts.")
+@click.option(
+    "--compact",
+    is_flag=True,
+    help="Pack every run when the study ends or is stopped (a folder to commit; the same "
+    "command continues it anywhere).",
+)
+@click.option(
+    "--report-only",
+    is_flag=True,
+    help="Run nothing: write the report and the comparison from the runs as they stand.",
+)
 @ARCH
 def reproduce(
     study: str,
@@ -505,6 +544,8 @@ def reproduce(
     gpus_per_run: float,
     quiet: bool,
     as_json: bool,
+    compact: bool,
+    report_only: bool,
     arch: str,
 ) -> None:
     """Run the paper's study (resumably: a second call continues it) into OUT/runs, then write
@@ -523,6 +564,8 @@ def reproduce(
         command="swarmtai " + " ".join(sys.argv[1:]) if sys.argv[1:] else "swarmtai reproduce",
         resources=Resources(address, cpus_per_run, gpus_per_run, arch),
         progress_stream=None if quiet else sys.stderr,
+        compact=compact,
+        report_only=report_only,
     )
     if as_json:
         click.echo(json.dumps(result))

@@ -34,6 +34,7 @@ from swarmtai.search.weighting import SCALINGS
 from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.sim.params import SimParams
 from swarmtai.tasks import TASKS
+from swarmtai.tasks.base import TRIAL_MEANS
 from swarmtai.typed import section_from_dict, section_to_dict
 
 if sys.version_info >= (3, 11):
@@ -61,6 +62,10 @@ class RunSection:
     draws fresh ones in the original code (``SimpleSimulationBuilder``); ``shared``: all genomes
     of a generation share the same ``trials`` placements."""
     seed: int = 0
+    trial_mean: str = "harmonic"
+    """How a genome's trial fitnesses combine into its fitness (and the post-evaluation's):
+    ``harmonic``, the paper's (§3.1 for aggregation; for sharing "similarly", §4.2), or
+    ``arithmetic``, the original code's default (docs/evolution.md, "Combining the trials")."""
 
     def __post_init__(self) -> None:
         if self.task not in TASK_BEHAVIOURS:
@@ -77,6 +82,10 @@ class RunSection:
         if self.placements not in PLACEMENTS:
             raise SwarmtaiError(
                 f"run.placements must be one of {', '.join(PLACEMENTS)}, got {self.placements!r}"
+            )
+        if self.trial_mean not in TRIAL_MEANS:
+            raise SwarmtaiError(
+                f"run.trial_mean must be one of {', '.join(TRIAL_MEANS)}, got {self.trial_mean!r}"
             )
         if self.seed < 0:
             raise SwarmtaiError(f"run.seed must be >= 0, got {self.seed}")

@@ -20,7 +20,7 @@ from swarmtai.neat.phenotype import Phenotype, compile_genome
 from swarmtai.sim.layout import WorldSpec
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
-from swarmtai.tasks.base import Task, harmonic_mean
+from swarmtai.tasks.base import Task, combine_trials
 
 
 class Simulator(Protocol):
@@ -50,7 +50,8 @@ class Evaluation:
     trial_fitness: npt.NDArray[np.float64]
     """(G, T) task fitness of every trial."""
     fitness: npt.NDArray[np.float64]
-    """(G,) harmonic mean over trials (paper §3.2)."""
+    """(G,) the trials combined: by the harmonic mean (paper §3.2), or the arithmetic mean
+    (``run.trial_mean = "arithmetic"``)."""
     behaviours: dict[str, npt.NDArray[np.float64]]
     """Every behaviour characterisation of the task: name -> (G, D)."""
     result: SimResult
@@ -63,11 +64,14 @@ def evaluate(
     poses: npt.NDArray[np.float64],
     *,
     trace: bool = False,
+    trial_mean: str = "harmonic",
 ) -> Evaluation:
     """Simulate ``genomes`` in the trials ``poses`` ((T, R, 3) or (G, T, R, 3)) and score them
-    with ``task``'s fitness and behaviours."""
+    with ``task``'s fitness (its trials combined by ``trial_mean``) and behaviours."""
     phenotypes = [compile_genome(g) for g in genomes]
-    return evaluate_phenotypes(task, simulator, phenotypes, poses, trace=trace)
+    return evaluate_phenotypes(
+        task, simulator, phenotypes, poses, trace=trace, trial_mean=trial_mean
+    )
 
 
 def evaluate_phenotypes(
@@ -77,6 +81,7 @@ def evaluate_phenotypes(
     poses: npt.NDArray[np.float64],
     *,
     trace: bool = False,
+    trial_mean: str = "harmonic",
 ) -> Evaluation:
     """:func:`evaluate` for phenotypes compiled already."""
     if simulator.spec.name != task.name:
@@ -86,7 +91,7 @@ def evaluate_phenotypes(
     trial_fitness = task.trial_fitness(result, params)
     return Evaluation(
         trial_fitness=trial_fitness,
-        fitness=harmonic_mean(trial_fitness),
+        fitness=combine_trials(trial_fitness, trial_mean),
         behaviours=task.behaviours(result, params),
         result=result,
     )

@@ -1,6 +1,6 @@
 """The evolution loop: the one module that joins NEAT, scoring and the simulator.
 
-One generation g (paper §3.2, §4.2, §6; docs/evolution.md):
+One generation g (paper §3.2, §4.2, §5; docs/evolution.md):
 
 1. ask NEAT for the population and compile it;
 2. evaluate every genome in ``run.trials`` trials in one batched simulator call, with trial
@@ -300,7 +300,11 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         phenotypes = [compile_genome(genome) for genome in genomes]
         lap("compile")
         ev = evaluate_phenotypes(
-            task, simulator, phenotypes, trial_poses(config, task, g, len(genomes))
+            task,
+            simulator,
+            phenotypes,
+            trial_poses(config, task, g, len(genomes)),
+            trial_mean=config.run.trial_mean,
         )
         behaviours: dict[str, Any] = dict(ev.behaviours)
         if not measure.stored:  # a measure of its own accumulators, computed for this run only
@@ -312,7 +316,9 @@ def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer]
         best = int(np.argmax(ev.fitness))
         post_poses = stream_poses(config, task, g, POST_TRIALS, config.run.post_trials)
         post = float(
-            evaluate_phenotypes(task, simulator, [phenotypes[best]], post_poses).fitness[0]
+            evaluate_phenotypes(
+                task, simulator, [phenotypes[best]], post_poses, trial_mean=config.run.trial_mean
+            ).fitness[0]
         )
         best_so_far = post if best_so_far is None else max(best_so_far, post)
         lap("post_evaluation")

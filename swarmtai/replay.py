@@ -207,8 +207,10 @@ def replay(
     *,
     arch: str = "cpu",
     title: str = "swarmtai replay",
+    trial_mean: str = "harmonic",
 ) -> ReplaySummary:
-    """Simulate ``genome`` in the trials ``poses`` (T, R, 3) and write the recording ``out``."""
+    """Simulate ``genome`` in the trials ``poses`` (T, R, 3) and write the recording ``out``;
+    its fitness combines the trials by ``trial_mean`` (a run's ``run.trial_mean``)."""
     import rerun as rr
     import rerun.blueprint as rrb
 
@@ -217,7 +219,7 @@ def replay(
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
     simulator = TaichiSimulator(task, params, arch=arch)
-    ev = evaluate(task, simulator, [genome], poses, trace=True)
+    ev = evaluate(task, simulator, [genome], poses, trace=True, trial_mean=trial_mean)
     trace = ev.result.trace
     assert trace is not None
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -11,11 +11,12 @@ studies and how the comparison reads.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
 from swarmtai.errors import SwarmtaiError
+from swarmtai.text import plural
 
 if TYPE_CHECKING:
     from swarmtai.sweep import Resources
@@ -35,7 +36,7 @@ PAPER_PRESETS = (
     "sharing-scalarization",
     "sharing-scalarization-extra",
 )
-"""The paper's 13 configurations (§3.2, §4.2, §6.3)."""
+"""The paper's 13 configurations (§3.2, §4.2, §5.3)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,14 @@ class Study:
     """The claims file it is checked against: ``paper`` (the paper's numbers and claims,
     ``analysis/paper.toml``) or ``extensions`` (``analysis/extensions.toml``); the comparison is
     written to ``report/<claims>-comparison.md``."""
+    stages: tuple[tuple[tuple[str, ...], int], ...] = ()
+    """Groups of presets, each with its own seed count, run one group after the other (each
+    seed-major); empty: ``presets`` x ``seeds``."""
+
+    def plan(self) -> list[tuple[str, int]]:
+        """The study's runs as (preset, seed), in the order the sweep starts them."""
+        stages = self.stages or ((self.presets, self.seeds),)
+        return [(p, s) for presets, seeds in stages for s in range(seeds) for p in presets]
 
 
 QUICK_SIZE = (
@@ -128,16 +137,20 @@ STUDIES = {
     "paper-size": Study(
         "paper-size",
         "the central contrasts at the paper's full size (population 200, 10 trials, 100 "
-        "post-evaluation trials): Fit against NS-simple on sharing (400 generations) and Fit "
-        "against NS-cmcl on aggregation (250 generations), 5 seeds each (about 6 hours on a "
-        "2-core CPU)",
+        "post-evaluation trials): first Fit against NS-simple on sharing, 10 seeds each, 400 "
+        "generations; then Fit against NS-cmcl on aggregation, 5 seeds each, 250 generations "
+        "(about 12-15 core-hours)",
         ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"),
-        5,
-        summary="the central contrasts at full size, 5 seeds",
+        10,
+        summary="the central contrasts at full size: 10 + 10 sharing, then 5 + 5 aggregation",
+        stages=(
+            (("sharing-fit", "sharing-ns"), 10),
+            (("aggregation-fit", "aggregation-ns-cmcl"), 5),
+        ),
     ),
     "extensions": Study(
         "extensions",
-        "beyond the paper (its §7): the generic behaviour measures (combined state count, "
+        "beyond the paper (its §6.1): the generic behaviour measures (combined state count, "
         "sampled average state; Gomes & Christensen, GECCO 2013) against the task-specific "
         "b_cmcl and b_simple on both tasks, b_extra against b_extra scaled, and constant "
         "against linear and adaptive scalarization on sharing; 8 seeds each, 60 generations, "
@@ -154,18 +167,18 @@ CLAIMS_FILES = ("paper", "extensions")
 
 
 def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) -> Study:
-    """A study by name, with its seed count or presets replaced when given."""
+    """A study by name, with its seed count or presets replaced when given (either makes it
+    one group: every preset with seeds 0..seeds-1, the study's largest count by default)."""
     if study not in STUDIES:
         raise SwarmtaiError(f"unknown study '{study}' (known: {', '.join(STUDIES)})")
     chosen = STUDIES[study]
-    return Study(
-        chosen.name,
-        chosen.description,
-        tuple(presets) or chosen.presets,
-        chosen.seeds if seeds is None else seeds,
-        chosen.overrides,
-        chosen.summary,
-        chosen.claims,
+    if seeds is None and not presets:
+        return chosen
+    return replace(
+        chosen,
+        presets=tuple(presets) or chosen.presets,
+        seeds=chosen.seeds if seeds is None else seeds,
+        stages=(),
     )
 
 
@@ -245,9 +258,15 @@ def reproduce(
     resources: Resources | None = None,
     progress_stream: TextIO | None = None,
     progress_every: float = 30.0,
+    compact: bool = False,
+    report_only: bool = False,
 ) -> dict[str, Any]:
     """Run (or continue) ``study`` into ``out/runs`` and write ``out/report``; return the sweep's
-    rows, the files written and the verdict counts."""
+    rows, the files written and the verdict counts. With ``compact`` every run is packed
+    (:mod:`swarmtai.compact`) when the sweep ends, and when it is stopped: a study folder small
+    enough to commit, which the same call continues anywhere. With ``report_only`` nothing is
+    run: the report and the comparison are written from the runs as they stand (the unfinished
+    ones named and left out)."""
     from swarmtai.analysis.collection import RunSet, load_tasks
     from swarmtai.analysis.comparison import (
         compare,
@@ -273,15 +292,28 @@ def reproduce(
             )
     runs_dir, report_dir = out / "runs", out / "report"
     check_report_dir(report_dir)  # a folder of the user's is refused before anything runs
-    rows = sweep(
-        study.presets,
-        list(range(study.seeds)),
-        runs_dir,
-        overrides=study.overrides,
-        resources=resources or Resources(),
-        progress_stream=progress_stream,
-        progress_every=progress_every,
-    )
+    rows: list[dict[str, Any]] = []
+    if report_only:
+        if not runs_dir.is_dir():
+            raise SwarmtaiError(f"{runs_dir} does not exist: nothing to report yet")
+    else:
+        try:
+            rows = sweep(
+                study.presets,
+                list(range(study.seeds)),
+                runs_dir,
+                order=study.plan(),
+                overrides=study.overrides,
+                resources=resources or Resources(),
+                progress_stream=progress_stream,
+                progress_every=progress_every,
+            )
+        finally:  # stopped too: what the stop kept is packed
+            if compact and runs_dir.is_dir():
+                packed = pack_study(runs_dir)
+                if progress_stream is not None and packed:
+                    progress_stream.write(f"packed {plural(packed, 'run')} in {runs_dir}\n")
+                    progress_stream.flush()
     loaded = load_tasks(runs_dir)  # read once, for the report and the comparison
     written = write_report(runs_dir, report_dir, loaded=loaded)
     checks = compare(paper, {t: r for t, r in loaded.items() if isinstance(r, RunSet)})
@@ -298,3 +330,21 @@ def reproduce(
         "verdicts": {k: verdict_counts(v) for k, v in checks.items()},
         "all": verdict_counts(everything),
     }
+
+
+def pack_study(runs_dir: Path) -> int:
+    """Pack every run of a study's ``runs/`` folder that is not packed yet (a stopped sweep's
+    workers may hold a run's lock for a moment: :func:`swarmtai.compact.pack_run` waits for
+    it); return how many were packed now."""
+    from swarmtai.compact import pack_run, run_dirs_below
+    from swarmtai.packed import is_packed
+
+    try:
+        runs = run_dirs_below(runs_dir)
+    except SwarmtaiError:  # no run yet
+        return 0
+    count = 0
+    for run in runs:
+        if not is_packed(run) and pack_run(run, wait=30.0):
+            count += 1
+    return count

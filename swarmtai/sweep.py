@@ -94,7 +94,8 @@ def status(run_dir: Path, generations: int) -> str:
 
 def plan(spec: RunSpec, config: Any) -> str:
     """What the sweep does with one run: ``new``, ``resume`` or ``done``. A run directory that
-    holds another configuration (anything but a longer budget) is an error."""
+    holds another configuration (anything but a longer budget, or the preset's one-line
+    description, which says nothing about the run) is an error."""
     import dataclasses
 
     from swarmtai.resources import check_resources
@@ -108,7 +109,8 @@ def plan(spec: RunSpec, config: Any) -> str:
     if state != "new":
         stored, _ = validate_resume(spec.run_dir)
         budget = dataclasses.replace(stored.run, generations=config.run.generations)
-        if dataclasses.replace(stored, run=budget) != config:
+        same = dataclasses.replace(stored, run=budget, description=config.description)
+        if same != config:
             raise SwarmtaiError(
                 f"{spec.run_dir} holds a run with another configuration; "
                 "move it away or use another --out"
@@ -195,15 +197,18 @@ def sweep(
     seeds: Sequence[int],
     out: Path,
     *,
+    order: Sequence[tuple[str, int]] | None = None,
     overrides: Sequence[str] = (),
     shortcuts: dict[str, Any] | None = None,
     resources: Resources = Resources(),
     progress_stream: TextIO | None = None,
     progress_every: float = 30.0,
 ) -> list[dict[str, Any]]:
-    """Fan the runs out as Ray tasks and wait for all of them; return one row per run. While
-    they run, a progress line (:mod:`swarmtai.progress`) goes to ``progress_stream`` every
-    ``progress_every`` seconds and whenever a run ends."""
+    """Fan the runs out as Ray tasks and wait for all of them; return one row per run: every
+    preset with every seed, seed-major, or the (preset, seed) runs of ``order`` in its order
+    (``presets`` and ``seeds`` are then ignored). While they run, a progress line
+    (:mod:`swarmtai.progress`) goes to ``progress_stream`` every ``progress_every`` seconds and
+    whenever a run ends."""
     from swarmtai.config import build_config
 
     try:
@@ -217,7 +222,8 @@ def sweep(
     # interrupted sweep has about as many runs of every preset
     from swarmtai.runs import run_dir_name
 
-    specs = [RunSpec(p, s, out / run_dir_name(p, s)) for s in seeds for p in presets]
+    pairs = [(p, s) for s in seeds for p in presets] if order is None else list(order)
+    specs = [RunSpec(p, s, out / run_dir_name(p, s)) for p, s in pairs]
     configs = [build_config(x.preset, overrides, {**shortcuts, "run.seed": x.seed}) for x in specs]
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
     threads = max(1, int(resources.cpus_per_run))

@@ -4,6 +4,12 @@ and writes the report with paper-comparison.md."""
 from __future__ import annotations
 
 import io
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -33,7 +39,25 @@ def test_the_studies() -> None:
     assert medium.overrides[1:] == quick.overrides[1:]  # the quick size, longer runs
     size = STUDIES["paper-size"]
     assert size.presets == ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl")
-    assert (size.seeds, size.overrides) == (5, ())
+    assert size.overrides == ()
+    plan = size.plan()  # sharing first, 10 + 10, seed-major; then aggregation, 5 + 5
+    assert plan[:4] == [
+        ("sharing-fit", 0),
+        ("sharing-ns", 0),
+        ("sharing-fit", 1),
+        ("sharing-ns", 1),
+    ]
+    assert plan[18:22] == [
+        ("sharing-fit", 9),
+        ("sharing-ns", 9),
+        ("aggregation-fit", 0),
+        ("aggregation-ns-cmcl", 0),
+    ]
+    assert len(plan) == 30
+    assert plan[-1] == ("aggregation-ns-cmcl", 4)
+    assert select("paper-size", seeds=30, presets=["sharing-fit", "sharing-ns"]).plan() == [
+        (p, s) for s in range(30) for p in ("sharing-fit", "sharing-ns")
+    ]  # the full design of the central contrast (30 runs per method)
     extensions = STUDIES["extensions"]
     assert extensions.claims == "extensions"
     assert extensions.seeds == 8
@@ -129,3 +153,64 @@ def test_the_extension_study_is_checked_against_its_own_claims() -> None:
     assert text.startswith("# Beyond the paper")
     assert "GECCO 2013" in text
     assert "## Numbers" not in text  # a claims-only file has no empty sections
+
+
+STUDY_SCRIPT = """
+import sys
+from pathlib import Path
+from swarmtai.errors import StoppedError
+from swarmtai.reproduce import Study, reproduce
+study = Study("tiny", "two smoke runs", ("tiny-sharing",), 2, ("run.generations=5",))
+try:
+    reproduce(study, Path(sys.argv[1]), command="test", compact=True)
+except StoppedError as exc:
+    print(exc, file=sys.stderr)
+    sys.exit(128 + exc.signal)
+"""
+
+
+def run_study(out: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-c", STUDY_SCRIPT, str(out)],
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "TI_CPU_MAX_NUM_THREADS": "1"},
+    )
+
+
+def test_a_compact_study_stopped_copied_and_finished_elsewhere_ends_as_one_never_stopped(
+    tmp_path: Path,
+) -> None:
+    """The committed-study workflow (docs/reproduction.md, "A study that spans machines"):
+    SIGTERM (a batch system's walltime) stops the study, which packs what it kept; the folder
+    is copied without its lock files (as a fresh clone has it) and the same call finishes it
+    there; every run's files then equal those of the study run without a stop."""
+    from tests.test_evolve import contents
+
+    whole = run_study(tmp_path / "whole")
+    assert whole.wait(timeout=600) == 0, whole.stderr.read() if whole.stderr else ""
+    stopped_dir = tmp_path / "stopped"
+    stopped = run_study(stopped_dir)
+    deadline = time.monotonic() + 300
+    while not list(stopped_dir.glob("runs/*/checkpoint.json")):
+        assert time.monotonic() < deadline
+        assert stopped.poll() is None
+        time.sleep(0.2)
+    stopped.send_signal(signal.SIGTERM)
+    assert stopped.wait(timeout=120) == 128 + signal.SIGTERM
+    runs = sorted((stopped_dir / "runs").iterdir())
+    assert [r.name for r in runs] == ["tiny-sharing-s0", "tiny-sharing-s1"][: len(runs)]
+    assert all((r / "packed.json").is_file() for r in runs if (r / "checkpoint.json.xz").exists())
+    assert not list(stopped_dir.glob("runs/*/checkpoint.json"))  # packed, resume state kept
+    from swarmtai.runs import load_run
+
+    assert any(not load_run(r).finished for r in runs)  # stopped part-way
+    moved = tmp_path / "elsewhere"
+    shutil.copytree(stopped_dir, moved, ignore=shutil.ignore_patterns(".swarmtai.lock"))
+    shutil.rmtree(stopped_dir)
+    finish = run_study(moved)
+    assert finish.wait(timeout=600) == 0, finish.stderr.read() if finish.stderr else ""
+    for name in ("tiny-sharing-s0", "tiny-sharing-s1"):
+        assert contents(moved / "runs" / name) == contents(tmp_path / "whole" / "runs" / name)
+        assert load_run(moved / "runs" / name).packed
+    assert (moved / "report" / "paper-comparison.md").is_file()

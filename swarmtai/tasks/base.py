@@ -105,6 +105,28 @@ class SpecTask(ABC):
         return self.spec.energy
 
 
+TRIAL_MEANS = ("harmonic", "arithmetic")
+"""How a genome's trial fitnesses are combined (``run.trial_mean``; docs/evolution.md)."""
+
+
+def arithmetic_mean(trial_fitness: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Combine the trials of each genome by the arithmetic mean (unfloored): the original
+    code's default combination of an individual's evaluations. (G, T) -> (G,)."""
+    return np.mean(np.asarray(trial_fitness, np.float64), axis=-1)
+
+
+def combine_trials(
+    trial_fitness: npt.NDArray[np.float64], trial_mean: str = "harmonic"
+) -> npt.NDArray[np.float64]:
+    """(G, T) -> (G,) by ``trial_mean``: ``harmonic`` (the paper's, §3.2; :func:`harmonic_mean`)
+    or ``arithmetic`` (:func:`arithmetic_mean`)."""
+    if trial_mean == "harmonic":
+        return harmonic_mean(trial_fitness)
+    if trial_mean == "arithmetic":
+        return arithmetic_mean(trial_fitness)
+    raise ValueError(f"unknown trial mean {trial_mean!r} (known: {', '.join(TRIAL_MEANS)})")
+
+
 def harmonic_mean(trial_fitness: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Combine the trials of each genome by the harmonic mean, each trial floored at 1e-4.
 

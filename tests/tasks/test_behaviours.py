@@ -84,3 +84,49 @@ def test_sharing_fitness_formula_on_synthetic_records() -> None:
     b = task.behaviours(r, params)
     assert b["simple"][0] == pytest.approx([0.4, 0.8])
     assert b["extra"][0] == pytest.approx([0.4, 0.8, 0.25, 1.0 / D_MAX])
+
+
+def test_arithmetic_trial_mean_by_hand() -> None:
+    """run.trial_mean = "arithmetic": (0.2 + 0.4 + 0) / 3 = 0.2, unfloored; the harmonic mean
+    of the same trials is 3 / (5 + 2.5 + 1e4) (the zero trial floored at 1e-4)."""
+    from swarmtai.tasks.base import combine_trials
+
+    trials = np.array([[0.2, 0.4, 0.0], [1.0, 0.5, 0.5]])
+    assert combine_trials(trials, "arithmetic").tolist() == pytest.approx(
+        [0.2, 2.0 / 3.0], abs=1e-15
+    )
+    assert combine_trials(trials, "harmonic")[0] == pytest.approx(3 / (5 + 2.5 + 1e4), rel=1e-12)
+    assert combine_trials(trials, "harmonic")[1] == pytest.approx(3 / (1 + 2 + 2), rel=1e-12)
+    with pytest.raises(ValueError, match="unknown trial mean"):
+        combine_trials(trials, "geometric")
+
+
+def test_evaluate_combines_the_trials_as_configured(taichi_sims) -> None:
+    """The same simulated trials, combined both ways: the arithmetic mean is the mean of the
+    trial fitnesses, the harmonic mean at most that (equal only when every trial is alike)."""
+    from swarmtai.evaluation import evaluate
+    from swarmtai.tasks.placement import random_poses
+    from tests.genomes import full_speed
+
+    task = get_task("sharing")
+    sim = taichi_sims["sharing"]
+    genomes = [always_stop(task.n_inputs), full_speed(task.n_inputs)]
+    poses = random_poses(4, task.n_robots, sim.params, np.random.default_rng(3), energy=True)
+    arithmetic = evaluate(task, sim, genomes, poses, trial_mean="arithmetic")
+    harmonic = evaluate(task, sim, genomes, poses)
+    assert np.array_equal(arithmetic.trial_fitness, harmonic.trial_fitness)
+    assert arithmetic.fitness.tolist() == arithmetic.trial_fitness.mean(axis=1).tolist()
+    assert harmonic.fitness.tolist() == harmonic_mean(harmonic.trial_fitness).tolist()
+    assert np.all(harmonic.fitness <= arithmetic.fitness + 1e-15)
+
+
+def test_trial_mean_is_a_checked_configuration_key() -> None:
+    from swarmtai.config import build_config
+    from swarmtai.errors import SwarmtaiError
+
+    assert build_config("sharing-fit").run.trial_mean == "harmonic"  # the paper's, the default
+    config = build_config("sharing-fit", ["run.trial_mean=arithmetic"])
+    assert config.run.trial_mean == "arithmetic"
+    assert config.to_dict()["run"]["trial_mean"] == "arithmetic"
+    with pytest.raises(SwarmtaiError, match=r"run\.trial_mean must be one of harmonic, arithmetic"):
+        build_config("sharing-fit", ["run.trial_mean=geometric"])
