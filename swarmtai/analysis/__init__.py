@@ -1,4 +1,4 @@
-"""Analysis of many runs, as in the paper's §3.3-3.5, §4.3-4.5 and §6.4.
+"""Analysis of many runs, as in the paper's §3.3-3.5, §4.3-4.5 and §5.4.
 
 - :mod:`~swarmtai.analysis.collection` -- load a folder of runs grouped by method;
 - :mod:`~swarmtai.analysis.fitness` -- best-so-far trajectories, per-run highest fitness,

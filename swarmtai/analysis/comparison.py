@@ -139,19 +139,31 @@ def _absent(method: str, task: str) -> str:
 
 
 def measure(
-    runs: Sequence[Run], name: str, level: float | None = None, who: str = ""
+    runs: Sequence[Run],
+    name: str,
+    level: float | None = None,
+    who: str = "",
+    reading: str = "best",
 ) -> tuple[float, str]:
     """Our value of one of paper.MEASURES over ``runs`` (the runs of method ``who``), and how it
-    was obtained; NaN with a reason when it cannot be measured."""
+    was obtained; NaN with a reason when it cannot be measured. ``reading`` is the complexity
+    tables' (:mod:`swarmtai.analysis.complexity`)."""
     if name == "initial_best_fitness":
         best = [float(r.population(0)["fitness"].max()) for r in runs]
-        return float(np.mean(best)), f"mean over {len(runs)} runs of generation 0's best"
+        return float(np.mean(best)), (
+            f"mean over {len(runs)} runs of generation 0's highest fitness in evolution"
+        )
+    if name == "initial_post_fitness":
+        post = [float(r.records[0]["post_fitness"]) for r in runs]
+        return float(np.mean(post)), (
+            f"mean over {len(runs)} runs of generation 0's best, post-evaluated"
+        )
     if name == "initial_survivor_share":
         first = [r.population(0)["behaviour_simple"][:, SURVIVOR] for r in runs]
         survived = np.concatenate(first) > 0
         return float(survived.mean()), f"{int(survived.sum())} of {survived.size} genomes"
     if name in ("least_complexity", "least_complexity_generation"):
-        row = complexity_table(runs, [_given(level)])[0]
+        row = complexity_table(runs, [_given(level)], reading)[0]
         if not row.runs_reaching:
             return float(
                 "nan"
@@ -161,7 +173,9 @@ def measure(
     return float("nan"), "our Kohonen map's regions are not the paper's"
 
 
-def check_value(value: PaperValue, runs: RunSet | None, level: float | None = None) -> Check:
+def check_value(
+    value: PaperValue, runs: RunSet | None, level: float | None = None, reading: str = "best"
+) -> Check:
     """A number: ours measured on the runs of ``value.method``, agreeing when within the
     tolerance; not testable without those runs, with other sizes than ``value.requires``,
     or when no run reached ``level``."""
@@ -171,7 +185,7 @@ def check_value(value: PaperValue, runs: RunSet | None, level: float | None = No
         return _untestable(value, paper, "shown as published")
     if not members:
         return _untestable(value, paper, _absent(value.method, value.task))
-    ours, how = measure(members, value.measure, level, value.method)
+    ours, how = measure(members, value.measure, level, value.method, reading)
     if np.isnan(ours):
         return _untestable(value, paper, how)
     why = unmet_requirements(members, value.requires)
@@ -208,7 +222,7 @@ def check_table(table: PaperTable, runs: RunSet | None) -> list[Check]:
                 requires=table.requires,
             )
             level = float(key) if isinstance(key, (int, float)) else None
-            check = check_value(entry, runs, level)
+            check = check_value(entry, runs, level, table.reading)
             checks.append(dataclasses.replace(check, cell=(table.id, str(key), column.name)))
     return checks
 
@@ -471,8 +485,8 @@ def _simpler(
     claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
 ) -> Check:
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
-    found_a = least_complex_per_run(ra, claim.levels)
-    found_b = least_complex_per_run(rb, claim.levels)
+    found_a = least_complex_per_run(ra, claim.levels, claim.reading)
+    found_b = least_complex_per_run(rb, claim.levels, claim.reading)
     parts: list[str] = []
     outcomes: list[str | None] = []
     above: list[str] = []  # levels where A's mean is not below B's

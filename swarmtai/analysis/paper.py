@@ -3,7 +3,7 @@
 Gomes, Urbano & Christensen (2013) report three kinds of results that a reproduction can be
 checked against: single numbers (the random-population anchors of §3.3 and §4.2), tables
 (Tables 1-3) and statements of the text with a method pair, a direction and a p-value (§3.3-3.5,
-§4.3-4.5, §6.4). Each entry names its source; :mod:`swarmtai.analysis.comparison` checks them.
+§4.3-4.5, §5.4). Each entry names its source; :mod:`swarmtai.analysis.comparison` checks them.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ KIND_FIELDS = {
 """The fields each kind of claim needs besides its methods."""
 MEASURES = (
     "initial_best_fitness",
+    "initial_post_fitness",
     "initial_survivor_share",
     "least_complexity",
     "least_complexity_generation",
@@ -70,6 +71,9 @@ class PaperTable:
     rows: tuple[tuple[Any, ...], ...]
     requires: dict[str, Any] = field(default_factory=dict)
     note: str = ""
+    reading: str = "best"
+    """For the complexity tables: which individuals the least complex one is sought among,
+    each generation's best or all (:data:`swarmtai.analysis.complexity.READINGS`)."""
 
 
 @dataclass(frozen=True)
@@ -96,6 +100,9 @@ class PaperClaim:
     ``[weight, mean, sd]`` (swarmtai.analysis.evidence.EffectModel), read from its figures."""
     model_source: str = ""
     """How ``paper_model`` was read from the paper."""
+    reading: str = "best"
+    """For ``simpler``: which individuals the least complex one is sought among (as the
+    tables' ``reading``)."""
 
 
 @dataclass(frozen=True)
@@ -151,6 +158,15 @@ def _build(data: dict[str, Any], path: Path) -> Paper:
         fields["levels"] = tuple(entry.get("levels", ()))
         claims.append(PaperClaim(**fields))
     paper = Paper(tuple(values), tuple(tables), tuple(claims))
+    from swarmtai.analysis.complexity import READINGS
+
+    items: list[PaperTable | PaperClaim] = [*paper.tables, *paper.claims]
+    for item in items:
+        if item.reading not in READINGS:
+            raise SwarmtaiError(
+                f"{path.name}: {item.id} has reading {item.reading!r} (known: "
+                f"{', '.join(READINGS)})"
+            )
     ids = [e.id for e in paper.entries]
     if len(set(ids)) != len(ids):
         raise SwarmtaiError(f"{path.name}: duplicate ids")

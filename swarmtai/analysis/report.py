@@ -13,8 +13,9 @@ Writes, per task found under RUNS_DIR (finished runs only; unfinished ones are l
 - ``TASK-exploration-METHOD.png`` -- the explored space of the task's ``exploration``
   behaviour (sharing: b_simple, Fig. 8, 10);
 - ``TASK-highest.csv``, ``TASK-runs.csv`` (every run: seed, highest fitness, first generation at
-  each level), ``TASK-mann-whitney.csv``, ``TASK-complexity.csv``,
-  ``TASK-complexity-tests.csv``;
+  each level), ``TASK-mann-whitney.csv``, ``TASK-complexity.csv`` (Tables 2-3 over each
+  generation's best individual, with our first-reach generation), ``TASK-complexity-all.csv``
+  (over all individuals), ``TASK-complexity-tests.csv``;
 - ``report.md`` -- all tables in Markdown, with the figures linked and the fitness each uses.
 
 Fitness: trajectories, box plots and the highest-fitness tests use the post-evaluated fitness
@@ -36,7 +37,12 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.analysis.collection import NoFinishedRunsError, RunSet, load_tasks
-from swarmtai.analysis.complexity import complexity_rows, least_complex_per_run
+from swarmtai.analysis.complexity import (
+    READINGS,
+    complexity_rows,
+    first_reach_per_run,
+    least_complex_per_run,
+)
 from swarmtai.analysis.evidence import smallest_p
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import (
@@ -143,33 +149,33 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
             tests.append([a, b, result.statistic, result.p_value, smallest_p(n1, n2), ""])
         else:
             tests.append([a, b, "", "", smallest_p(n1, n2), _too_few(n1, n2)])
-    complexity = [["fitness level"]]
-    for method in groups:
-        complexity[0] += [f"{method} runs", f"{method} generation", f"{method} complexity"]
     levels = paper_levels(task)
-    per_run = {m: least_complex_per_run(groups[m], levels) for m in groups}
-    rows = {m: complexity_rows(per_run[m], levels) for m in groups}
-    for i, level in enumerate(levels):
-        row: list[Any] = [level]
-        for method in groups:
-            r = rows[method][i]
-            row += [r.runs_reaching, r.mean_generation, r.mean_complexity]
-        complexity.append(row)
+    firsts = {m: first_reach_per_run(groups[m], levels) for m in groups}
+    per_run = {
+        reading: {m: least_complex_per_run(groups[m], levels, reading) for m in groups}
+        for reading in READINGS
+    }
+    complexity = {
+        reading: _complexity_table(per_run[reading], firsts if reading == "best" else None, levels)
+        for reading in READINGS
+    }
     complexity_tests: list[list[Any]] = [
-        ["fitness level", "method A", "method B", "U of method A", "p-value", "note"]
+        ["reading", "fitness level", "method A", "method B", "U of method A", "p-value", "note"]
     ]
-    for level in levels:
-        for a, b in _reference_pairs(list(groups)):
-            ca = [c for c, _ in per_run[a][float(level)]]
-            cb = [c for c, _ in per_run[b][float(level)]]
-            if testable(len(ca), len(cb)):
-                result = mann_whitney(ca, cb)
-                complexity_tests.append([level, a, b, result.statistic, result.p_value, ""])
-            elif not ca or not cb:
-                whose = a if not ca else b
-                complexity_tests.append([level, a, b, "", "", f"no {whose} run reached it"])
-            else:
-                complexity_tests.append([level, a, b, "", "", _too_few(len(ca), len(cb))])
+    for reading in READINGS:
+        for level in levels:
+            for a, b in _reference_pairs(list(groups)):
+                ca = [c for c, _ in per_run[reading][a][float(level)]]
+                cb = [c for c, _ in per_run[reading][b][float(level)]]
+                row: list[Any] = [reading, level, a, b]
+                if testable(len(ca), len(cb)):
+                    result = mann_whitney(ca, cb)
+                    row += [result.statistic, result.p_value, ""]
+                elif not ca or not cb:
+                    row += ["", "", f"no {a if not ca else b} run reached it"]
+                else:
+                    row += ["", "", _too_few(len(ca), len(cb))]
+                complexity_tests.append(row)
     curves = generation_tests(runs)
     generations: list[list[Any]] = [["generation", *curves]]
     length = max((len(v) for v in curves.values()), default=0)
@@ -182,12 +188,42 @@ def task_tables(runs: RunSet, task: str) -> dict[str, list[list[Any]]]:
         "runs": run_rows(runs, task),
         "mann-whitney": tests,
         "mann-whitney-generations": generations,
-        "complexity": complexity,
+        "complexity": complexity["best"],
+        "complexity-all": complexity["all"],
         "complexity-tests": complexity_tests,
     }
     if not curves:  # no pair with runs enough: no per-generation table (the report says why)
         del tables["mann-whitney-generations"]
     return tables
+
+
+def _complexity_table(
+    per_run: dict[str, dict[float, list[tuple[int, int]]]],
+    firsts: dict[str, dict[float, list[int]]] | None,
+    levels: list[float],
+) -> list[list[Any]]:
+    """Tables 2-3 in one reading: per level and method, the runs reaching it, the mean
+    generation and complexity of their least complex candidates and, when ``firsts`` is given,
+    the mean first-reach generation (ours)."""
+    header: list[Any] = ["fitness level"]
+    for method in per_run:
+        header += [f"{method} runs", f"{method} generation", f"{method} complexity"]
+        if firsts is not None:
+            header.append(f"{method} first reach (ours)")
+    table: list[list[Any]] = [header]
+    rows = {
+        m: complexity_rows(found, levels, None if firsts is None else firsts[m])
+        for m, found in per_run.items()
+    }
+    for i, level in enumerate(levels):
+        row: list[Any] = [level]
+        for method in per_run:
+            r = rows[method][i]
+            row += [r.runs_reaching, r.mean_generation, r.mean_complexity]
+            if firsts is not None:
+                row.append(r.mean_first_reach)
+        table.append(row)
+    return table
 
 
 DEFAULT_LEVELS = (0.2, 0.4, 0.6, 0.8)
@@ -266,10 +302,17 @@ TITLES = {
     "mann-whitney": "Mann-Whitney U tests of the highest post-evaluated fitness (two-sided)",
     "mann-whitney-generations": "Per-generation Mann-Whitney p-values of the best so far "
     "(post-evaluated, two-sided)",
-    "complexity": "Least complex individual at or above each fitness level, fitness in "
-    "evolution (the harmonic mean of the run's trials), as in Tables 2-3: runs reaching the "
-    "level, mean generation, mean complexity (neurons + enabled connections)",
-    "complexity-tests": "Mann-Whitney U tests of the per-run least complexity at each level (§4.5)",
+    "complexity": "Tables 2-3 over each generation's best individual (the reading the original "
+    "code allows, compared with the paper first): the least complex generation-best at or above "
+    "each fitness level, fitness in evolution (the run's trials combined) -- runs reaching the "
+    "level, mean generation, mean complexity (neurons + enabled connections) -- and, ours and "
+    "not the paper's, the mean first generation whose best reaches the level (a lower bound of "
+    "the generation column by construction)",
+    "complexity-all": "Tables 2-3 over all individuals: the least complex individual of any "
+    "generation at or above each fitness level (a minimum over about population-size times more "
+    "candidates: earlier generations and lower complexities than the paper's reading)",
+    "complexity-tests": "Mann-Whitney U tests of the per-run least complexity at each level, in "
+    "both readings (§4.5)",
 }
 
 

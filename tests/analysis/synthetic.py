@@ -43,7 +43,7 @@ def make_run(
                     "mc": None,
                     "archive_size": 0,
                     "species": 1,
-                    "best_complexity": comp[0],
+                    "best_complexity": comp[int(np.argmax(fit))],
                     "min_complexity": min(comp),
                     "evaluations": (g + 1) * len(fit),
                     "seconds": {"total": 0.0},

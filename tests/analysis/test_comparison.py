@@ -3,6 +3,7 @@ constructed runs whose verdicts are known by hand."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -30,8 +31,22 @@ from tests.analysis.synthetic import make_run
 
 def test_paper_toml_loads_and_every_entry_has_a_source() -> None:
     paper = load_paper()
-    assert len(paper.values) == 2
-    assert [t.id for t in paper.tables] == ["table-1", "table-2", "table-3"]
+    assert [v.id for v in paper.values] == [
+        "aggregation-random-initial-best",
+        "aggregation-random-initial-best-post",  # the same 0.55, post-evaluated (§3.3)
+        "sharing-random-initial-survivors",
+    ]
+    assert [t.id for t in paper.tables] == [
+        "table-1",
+        "table-2",
+        "table-2-all",
+        "table-3",
+        "table-3-all",
+    ]
+    readings = {t.id: t.reading for t in paper.tables}
+    assert (readings["table-3"], readings["table-3-all"]) == ("best", "all")
+    for table in paper.tables[1:]:  # the complexity tables need the paper's whole design
+        assert {"run.generations", "run.post_trials"} <= set(table.requires)
     assert len(paper.claims) >= 20
     for entry in paper.entries:
         assert entry.source.startswith(("§", "Table")), entry.id
@@ -111,7 +126,10 @@ def test_claims_the_data_contradict(study) -> None:
     like = check_claim(_claim("pmcns-simple-like-ns-simple"), study)
     assert like.verdict == CONTRADICTED  # p = 2/252 < 0.05: a difference the paper did not see
     assert like.p_value == pytest.approx(2 / 252)
-    low = check_claim(_claim("sharing-random-low"), study)
+    low = check_claim(_claim("sharing-random-low"), study)  # "very low" at the paper's size
+    assert low.verdict == UNTESTABLE
+    assert low.ours.startswith("run.generations = 2, the paper's is 400")
+    low = check_claim(dataclasses.replace(_claim("sharing-random-low"), requires={}), study)
     assert low.verdict == CONTRADICTED
     assert low.ours == "highest of 1 Random runs: 0.300"
 
@@ -137,35 +155,49 @@ def test_claims_that_cannot_be_tested(study) -> None:
 
 
 def test_share_of_runs_is_a_binomial_test(study) -> None:
-    import dataclasses
-
     from scipy.stats import binomtest
 
-    claim = _claim("sharing-fit-no-viable")
+    claim = _claim("sharing-fit-viable")
+    assert set(claim.requires) == {
+        "run.generations",
+        "neat.population",
+        "run.trials",
+        "run.post_trials",
+    }
     short = check_claim(claim, study)  # a share at an absolute level needs the paper's size
     assert short.verdict == UNTESTABLE
     assert short.ours.startswith("run.generations = 2, the paper's is 400")
     anywhere = dataclasses.replace(claim, requires={})
-    check = check_claim(anywhere, study)  # 5 of 5 Fit runs < 0.18
-    assert check.ours == "5 of 5 runs (100%)"
-    assert check.p_value == pytest.approx(binomtest(5, 5, 0.3333).pvalue)
-    assert check.verdict == CONTRADICTED  # p = 0.0041 < 0.05: not the paper's 10 of 30
-    assert check.interval == pytest.approx((0.478, 1.0), abs=1e-3)  # exact: (0.05 ** (1/5), 1)
+    check = check_claim(anywhere, study)  # 0 of 5 Fit runs >= 0.18
+    assert check.ours == "0 of 5 runs (0%)"
+    assert check.p_value == pytest.approx(binomtest(0, 5, 0.6667).pvalue)
+    assert check.verdict == CONTRADICTED  # p = (1/3)^5 = 0.0041 < 0.05: not the paper's 20 of 30
+    assert check.interval == pytest.approx((0.0, 0.522), abs=1e-3)  # exact: (0, 1 - 0.05 ** (1/5))
+    consistent = dataclasses.replace(_claim("sharing-ns-simple-consistent"), requires={})
+    ns = check_claim(consistent, study)  # 5 of 5 NS-simple runs >= 0.8 (0.80-0.84)
+    assert ns.ours == "5 of 5 runs (100%)"
+    assert ns.p_value == pytest.approx(binomtest(5, 5, 0.9667).pvalue)
+    assert ns.verdict == INCONCLUSIVE  # 5 runs cannot tell 97 % from a share far below
 
 
 def test_numbers_and_table_cells(study) -> None:
     paper = load_paper()
     # ~1 % with a survivor; ours pools all 16 runs' generation 0: 5 of Fit's 10 genomes and
     # all 22 others (the synthetic default behaviour has survivors 0.5)
-    share = check_value(paper.values[1], study)
+    values = {v.id: v for v in paper.values}
+    share = check_value(values["sharing-random-initial-survivors"], study)
     assert share.verdict == CONTRADICTED
     assert share.ours == "0.8438 (27 of 32 genomes)"
-    agg = check_value(paper.values[0], None)  # no aggregation runs
+    agg = check_value(values["aggregation-random-initial-best"], None)  # no aggregation runs
     assert agg.verdict == UNTESTABLE
     assert agg.ours == "no runs of aggregation"
     table_3 = next(t for t in paper.tables if t.id == "table-3")
+    short = check_table(table_3, study)  # 2 generations, not the paper's 400
+    assert {c.verdict for c in short} == {UNTESTABLE}
+    table_3 = dataclasses.replace(table_3, requires={})
     cells = {c.cell[1:]: c for c in check_table(table_3, study) if c.cell}
-    # Fit: the least complex individual >= 0.2 is generation 0's 110 in every run
+    # Fit: each generation's best is (0.25, 110) in generation 0 and (0.3, 112) in 1, so the
+    # least complex best >= 0.2 is generation 0's 110 in every run
     assert cells[("0.2", "complexity Fit")].ours.startswith("110 (5 of 5 runs reached 0.2)")
     assert cells[("0.2", "complexity Fit")].verdict == HOLDS  # |110 - 114.9| <= 6
     assert cells[("0.2", "generation Fit")].verdict == CONTRADICTED  # 0 vs 65, tolerance 40
@@ -177,6 +209,9 @@ def test_numbers_and_table_cells(study) -> None:
 
 def test_the_comparison_says_what_holds(study) -> None:
     paper = load_paper()
+    paper = dataclasses.replace(  # the tables at any size, to render their cells
+        paper, tables=tuple(dataclasses.replace(t, requires={}) for t in paper.tables)
+    )
     checks = compare(paper, {"sharing": study})
     text = comparison_markdown(checks, ["Study `test`."], table_notes(paper))
     assert text.startswith("# Our study beside the paper\n\nStudy `test`.")
@@ -230,8 +265,15 @@ def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
     tied = mannwhitneyu([0.8] * 6, [0.5] * 6, alternative="two-sided").pvalue
     assert early.p_value == pytest.approx(tied)
     simpler = check_claim(_claim("aggregation-ns-simpler"), runs)
-    assert simpler.verdict == HOLDS  # 72 against 80 at every level (no test: the paper gives none)
-    assert "0.6: 72.0 vs 80.0" in simpler.ours
+    # each generation's best is the 0.95 individual: complexity 74 (NS-cmcl) against 90 (Fit)
+    # at every level, 6 tied runs against 6, significant at the paper's p < 0.05
+    assert simpler.verdict == HOLDS
+    assert "0.6: 74.0 vs 90.0" in simpler.ours
+    assert simpler.p_value == pytest.approx(tied)
+    everyone = check_claim(
+        dataclasses.replace(_claim("aggregation-ns-simpler"), reading="all"), runs
+    )
+    assert "0.6: 72.0 vs 80.0" in everyone.ours  # over all individuals: the 0.9 one, 72 vs 80
     concentrated = check_claim(_claim("aggregation-fit-concentrated"), runs)
     assert concentrated.verdict == HOLDS  # Fit's vectors sit in one spot, NS-cm's are spread
     assert concentrated.ours.startswith("share in Fit's two main regions: 100.0 % vs ")
@@ -264,8 +306,6 @@ def test_claims_over_generations_levels_and_map_regions(tmp_path: Path) -> None:
 def test_an_inconclusive_simpler_claim_says_which_way_the_means_go(study) -> None:
     """At 0.2 every NS-simple run's least complex solution is 120 and every Fit run's 110: NS
     is more complex, which at a level of 1e-9 is not significant; 0.9 no run reached."""
-    import dataclasses
-
     claim = dataclasses.replace(_claim("sharing-ns-simpler"), levels=(0.2, 0.9), alpha=1e-9)
     check = check_claim(claim, study)
     assert check.verdict == INCONCLUSIVE
