@@ -1,4 +1,4 @@
-"""Novelty search and the scoring modes (paper §2.3, §3.2, §6; docs/evolution.md).
+"""Novelty search and the scoring modes (paper §2.3, §3.2, §5; docs/evolution.md).
 
 - :mod:`~swarmtai.search.novelty` -- k-NN sparseness and the archive;
 - :mod:`~swarmtai.search.scoring` -- fitness, random, novelty, PMCNS, scalarization.

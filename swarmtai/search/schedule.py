@@ -1,7 +1,7 @@
 """Dynamic scalarization: how the novelty weight rho of linear scalarization (paper Eq. 12)
-changes over a run -- the paper's §7 "dynamic weights in linear scalarization".
+changes over a run -- the paper's §6.1 "dynamic weights in linear scalarization".
 
-- ``constant``: rho_g = ``rho`` (the paper's 0.75, §6.2);
+- ``constant``: rho_g = ``rho`` (the paper's 0.75, §5.2);
 - ``linear``: rho_g = ``rho_start + (rho_end - rho_start) g / (G - 1)``, a straight ramp over
   the run's G generations;
 - ``adaptive``: rho_0 = ``rho``; after each generation, rho is lowered by ``rho_step`` if its

@@ -5,7 +5,7 @@
 | fitness       | the combined task fitness |
 | random        | U(0, 1) per individual (the paper's random-evolution baseline, §3.2) |
 | novelty       | novelty against population and archive (Eq. 1) |
-| pmcns         | novelty if fitness >= mc_g, else 0 (Eq. 9-10, §6.1) |
+| pmcns         | novelty if fitness >= mc_g, else 0 (Eq. 9-10, §5.1) |
 | scalarization | (1 - rho) fit_n + rho nov_n, min-max normalised per population (Eq. 11-12) |
 
 Novelty is computed on the run's behaviour measure (:mod:`swarmtai.behaviours`) with its own
@@ -178,7 +178,7 @@ class Scorer:
         if self.mode == "novelty":
             return nov
         if self.mode == "pmcns":
-            # mc_0 = 0 for the initial population: every controller meets it (§6.1)
+            # mc_0 = 0 for the initial population: every controller meets it (§5.1)
             if generation > 0:
                 self.mc = minimal_criterion(self.mc, fitness, self.percentile, self.smoothing)
             return pmcns_scores(nov, fitness, self.mc)

@@ -1,4 +1,4 @@
-"""Weighted behaviour components (paper §7: weights on the components of a behaviour
+"""Weighted behaviour components (paper §6.1: weights on the components of a behaviour
 characterisation, "modified during evolution, either manually or automatically").
 
 Novelty's distances are taken between weighted vectors ``x_j * w_j * s_j``:
@@ -8,7 +8,7 @@ Novelty's distances are taken between weighted vectors ``x_j * w_j * s_j``:
   rule: each generation, ``s_j = 1 / (max_j - min_j)`` over the population and the archive
   together, so every component spans the same unit range whatever its natural scale (a
   component that is easy to vary, such as b_extra's speed, no longer dominates the distance:
-  the paper's §7 concern). A component with no spread keeps ``s_j = 1`` (it adds nothing to
+  the paper's §6.1 concern). A component with no spread keeps ``s_j = 1`` (it adds nothing to
   any distance).
 
 The behaviours stored in the run (population files, archive) are never weighted; only the
