@@ -3,8 +3,10 @@
 Neither the paper nor the original code gives the charging distance or the charging delay. The
 lower end of their calibration is the share of random genomes with a survivor
 (``scripts/charge_distance_curve.py``); this script measures the upper end, the climb of
-evolution, against the paper's Table 3 (the first generation at which the best fitness of
-fitness-based and novelty-search runs reaches 0.2 / 0.4 / 0.6 / 0.8: Fit 65 / 150 / 192 / 213,
+evolution. Per run it gives our first-reach generation (the first generation whose best fitness
+reaches 0.2 / 0.4 / 0.6 / 0.8, a lower bound of Table 3's generation by construction) and
+Table 3 read over each generation's best individual (the generation and complexity of the least
+complex generation-best at each level; the paper's means: generation Fit 65 / 150 / 192 / 213,
 NS 21 / 69 / 135 / 192). For every setting (a charging distance and a delay, plus any other
 ``sim`` keys), preset and seed it runs ``swarmtai evolve`` at the paper's size into
 ``OUT/SETTING/PRESET-sSEED``, ``--jobs`` runs at a time with one Taichi thread each. It is
@@ -29,12 +31,16 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
+
+from swarmtai.analysis.complexity import simplest
 from swarmtai.analysis.fitness import first_reaching
 from swarmtai.runs import run_dir_name
 
 LEVELS = (0.2, 0.4, 0.6, 0.8)
 PAPER = {"sharing-fit": (65, 150, 192, 213), "sharing-ns": (21, 69, 135, 192)}
-"""Table 3 of the paper: the mean first generation at each fitness level (Fit, NS-simple)."""
+"""Table 3 of the paper: the mean generation of the least complex individual at each fitness
+level (Fit, NS-simple) -- not the first generation to reach it."""
 
 
 def setting_name(setting: str) -> str:
@@ -101,6 +107,10 @@ def table(args: argparse.Namespace) -> None:
                 if not rows:
                     continue
                 firsts = first_reaching([r["best_fitness"] for r in rows], LEVELS)
+                bests = [
+                    (np.array([r["best_fitness"]]), np.array([r["best_complexity"]])) for r in rows
+                ]
+                simplest_best = [simplest(bests, level) for level in LEVELS]
                 lines.append(
                     {
                         "setting": setting_name(setting),
@@ -108,6 +118,10 @@ def table(args: argparse.Namespace) -> None:
                         "seed": seed,
                         "generations": len(rows),
                         **{f"first_{level}": f for level, f in zip(LEVELS, firsts, strict=True)},
+                        **{
+                            f"table3_{level}": "" if s is None else f"{s[1]}:{s[0]}"
+                            for level, s in zip(LEVELS, simplest_best, strict=True)
+                        },
                         "best_so_far": rows[-1]["best_so_far"],
                         "seconds": round(sum(r["seconds"]["total"] for r in rows)),
                     }
@@ -125,22 +139,27 @@ def table(args: argparse.Namespace) -> None:
 
     md = [
         f"Paper size (200 genomes x 10 trials x 2500 steps, 100 post-evaluation trials), "
-        f"{args.generations} generations; first generation whose 10-trial best reaches "
-        f"{' / '.join(str(v) for v in LEVELS)}, and the post-evaluated best so far at the end.",
+        f"{args.generations} generations; our first-reach generation (the first whose 10-trial "
+        f"best reaches {' / '.join(str(v) for v in LEVELS)}: a lower bound of Table 3's "
+        "generation), Table 3 over each generation's best individual (generation:complexity of "
+        "the least complex generation-best at each level), and the post-evaluated best so far "
+        "at the end.",
         "",
-        "| setting | preset | seed | generations | first at 0.2 / 0.4 / 0.6 / 0.8 "
-        "| post-evaluated best | minutes |",
-        "|---|---|---|---|---|---|---|",
+        "| setting | preset | seed | generations | first reach (ours) at 0.2 / 0.4 / 0.6 / 0.8 "
+        "| Table 3, generation's best, at 0.2 / 0.4 / 0.6 / 0.8 | post-evaluated best "
+        "| minutes |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for row in lines:
         firsts = " / ".join(cell(row[f"first_{level}"]) for level in LEVELS)
+        table3 = " / ".join(row[f"table3_{level}"] or "-" for level in LEVELS)
         md.append(
             f"| {row['setting']} | {row['preset']} | {row['seed']} | {row['generations']} "
-            f"| {firsts} | {row['best_so_far']:.3f} | {row['seconds'] / 60:.1f} |"
+            f"| {firsts} | {table3} | {row['best_so_far']:.3f} | {row['seconds'] / 60:.1f} |"
         )
     md += [
         "",
-        "Paper (Table 3): "
+        "Paper (Table 3, generation of the least complex individual): "
         + "; ".join(
             f"{preset} {' / '.join(str(v) for v in values)}" for preset, values in PAPER.items()
         ),
