@@ -54,8 +54,11 @@ def train_map(
     learning_rate: float = 0.5,
 ) -> BehaviourMap:
     """Train one map on the behaviour vectors of every method in ``samples`` (method ->
-    (N, D)); initialised from the principal components, trained on samples drawn by a seeded
-    generator, so the same data and seed give the same map."""
+    (N, D)); initialised from the principal components of all of them, then trained on
+    ``iterations`` vectors drawn by a seeded generator, each from a method chosen uniformly and
+    a row of it chosen uniformly (:func:`training_order`), so every row of every method can be
+    drawn and each method weighs the same, whatever its number of rows; the same data and seed
+    give the same map."""
     from minisom import MiniSom
 
     data = np.concatenate(list(samples.values()))
@@ -71,5 +74,22 @@ def train_map(
         som.pca_weights_init(data)
     else:
         som.random_weights_init(data)
-    som.train_random(data, iterations)
+    order = training_order([len(v) for v in samples.values()], iterations, seed)
+    # MiniSom's train visits its data in order (index t % len(data) at step t), so the drawn
+    # order is the training sequence; its own train_random visits only the first `iterations`
+    # rows of a larger set (arange(iterations) % len(data), shuffled)
+    som.train(data[order], iterations, random_order=False)
     return BehaviourMap(np.asarray(som.get_weights(), np.float64), som)
+
+
+def training_order(sizes: Sequence[int], iterations: int, seed: int) -> npt.NDArray[np.int64]:
+    """(iterations,) row indices into the methods' rows concatenated (method k holds
+    ``sizes[k]`` rows): each draw picks a method with rows uniformly, then one of its rows
+    uniformly, from ``default_rng(seed)``."""
+    sizes_array = np.asarray(sizes, np.int64)
+    starts = np.concatenate([[0], np.cumsum(sizes_array)[:-1]])
+    present = np.flatnonzero(sizes_array > 0)
+    rng = np.random.default_rng(seed)
+    method = present[rng.integers(0, len(present), iterations)]
+    row = (rng.random(iterations) * sizes_array[method]).astype(np.int64)
+    return np.asarray(starts[method] + np.minimum(row, sizes_array[method] - 1), np.int64)

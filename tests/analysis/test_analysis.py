@@ -310,3 +310,31 @@ def test_the_significance_labels_stand_clear_of_the_legend() -> None:
     assert [t.get_text().strip() for t in labels] == ["p = 0.05", "p = 0.01"]
     assert all(t.get_position()[0] == 1.0 and t.get_ha() == "right" for t in labels)
     assert fig.axes[0].get_legend()._loc == 3  # lower left, the labels at the right end
+
+
+def test_the_map_is_trained_on_every_row_of_every_method() -> None:
+    """A pooled set whose first 5000 rows (method a, near (0, 0)) differ from the rest (method
+    b, near (1, 1)): the map must hold neurons near both. MiniSom's train_random would visit only
+    rows 0..4999 (arange(5000) % len(data)), i.e. method a alone."""
+    rng = np.random.default_rng(0)
+    a = rng.normal(0.0, 0.02, (5000, 2))
+    b = rng.normal(1.0, 0.02, (20000, 2))
+    som = train_map({"a": a, "b": b}, shape=(3, 3), iterations=5000, seed=0)
+    flat = som.weights.reshape(-1, 2)
+    assert np.linalg.norm(flat - [0.0, 0.0], axis=1).min() < 0.1
+    assert np.linalg.norm(flat - [1.0, 1.0], axis=1).min() < 0.1
+    assert not np.any((som.shares(a) > 0) & (som.shares(b) > 0))  # each in regions of its own
+    from swarmtai.analysis.som import training_order
+
+    order = training_order([5000, 20000], 40000, seed=3)
+    assert order.min() >= 0
+    assert order.max() < 25000
+    assert abs((order < 5000).mean() - 0.5) < 0.01  # each method drawn half the time
+    # about 20000 draws of b's 20000 rows: 20000 (1 - 1/e) = 12642 distinct expected, from
+    # every part of it (rows 5000..24999 of the pooled set)
+    drawn_b = np.unique(order[order >= 5000])
+    assert 12300 < len(drawn_b) < 13000
+    assert drawn_b.min() < 5010
+    assert drawn_b.max() > 24990
+    assert np.array_equal(order, training_order([5000, 20000], 40000, seed=3))  # seeded
+    assert set(np.unique(training_order([0, 3], 100, seed=1))) == {0, 1, 2}  # empty method skipped
