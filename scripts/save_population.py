@@ -24,12 +24,13 @@ def main() -> None:
     args = parser.parse_args()
     run = load_run(args.run)
     checkpoint = read_checkpoint(args.run)
-    assert checkpoint is not None
+    if checkpoint is None:
+        raise SystemExit(f"error: {args.run} has no finished generation")
     genomes = load_evolved(args.run)
     config = run.config
     source = (
         f"{config['preset']} seed {config['run']['seed']}, generation "
-        f"{checkpoint['generation']} (population {config['neat']['population']} x "
+        f"{checkpoint.generation} (population {config['neat']['population']} x "
         f"{config['run']['trials']} trials x {config['sim']['steps']} steps)"
     )
     save_population(args.out, genomes, source)
