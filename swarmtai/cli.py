@@ -571,8 +571,13 @@ def reproduce(
         click.echo(json.dumps(result))
         return
     counts = result["all"]
+    what = (
+        f"the report of the runs in {out / 'runs'} as they stand"
+        if report_only
+        else f"{plural(len(result['rows']), 'run')} in {out / 'runs'}"
+    )
     click.echo(
-        f"{plural(len(result['rows']), 'run')} in {out / 'runs'}; the claims beside ours: "
+        f"{what}; the claims beside ours: "
         f"{result['written'][-1]} ({counts['holds']} hold, "
         f"{counts['contradicted']} contradicted, {counts['inconclusive']} inconclusive, "
         f"{counts['not testable']} not testable)"
