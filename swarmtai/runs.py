@@ -307,6 +307,17 @@ class Run:
         """Whether the run is stored packed (docs/evolution.md, "Packed runs")."""
         return is_packed(self.path)
 
+    def __repr__(self) -> str:
+        """One line: the folder, preset, seed and generations (the records are in ``records``)."""
+        run = self.config.get("run", {})
+        total = run.get("generations", "?")
+        state = "finished" if self.finished else f"of {total}"
+        return (
+            f"Run({str(self.path)!r}, {self.config.get('preset') or run.get('task', '?')} seed "
+            f"{run.get('seed', '?')}, {self.generations} generations {state}"
+            f"{', packed' if self.packed else ''})"
+        )
+
     @property
     def generations(self) -> int:
         return len(self.records)

@@ -183,10 +183,37 @@ def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Pat
     assert "## sharing" in (out / "report.md").read_text()
 
 
-@pytest.mark.parametrize("name", ["aggregation", "sharing", "archive"])
-def test_notebooks_execute(runs_root: Path, name: str, monkeypatch) -> None:
+@pytest.fixture(scope="module")
+def packed_root(runs_root: Path, tmp_path_factory) -> Path:
+    """The same runs, packed (swarmtai pack)."""
+    import shutil
+
+    from swarmtai.compact import pack_runs
+
+    root = tmp_path_factory.mktemp("packed") / "runs"
+    shutil.copytree(runs_root, root, ignore=shutil.ignore_patterns(".swarmtai.lock"))
+    assert all(packed for _, packed in pack_runs(root))
+    return root
+
+
+@pytest.mark.parametrize(
+    ("name", "packed"),
+    [
+        ("aggregation", False),
+        ("sharing", False),
+        ("archive", False),
+        ("sharing", True),
+        ("archive", True),
+    ],
+)
+def test_notebooks_execute(
+    runs_root: Path, packed_root: Path, name: str, packed: bool, monkeypatch
+) -> None:
     import nbformat
     from nbclient import NotebookClient
+
+    if packed:  # the notebooks read packed runs as they read loose ones
+        runs_root = packed_root
 
     notebook = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
     assert all(

@@ -61,6 +61,29 @@ class RunSet:
     def items(self) -> Iterator[tuple[str, list[Run]]]:
         return iter(self.groups.items())
 
+    def __repr__(self) -> str:
+        """One line: the runs per method and the unfinished ones left out."""
+        methods = ", ".join(f"{m} {len(rs)}" for m, rs in self.groups.items()) or "no runs"
+        left = f"; {len(self.left_out)} unfinished left out" if self.left_out else ""
+        return f"RunSet({methods}{left})"
+
+    def _repr_html_(self) -> str:
+        """A notebook shows the set as a table: method, runs, seeds, generations."""
+        import html
+
+        rows = ["<tr><th>method</th><th>runs</th><th>seeds</th><th>generations</th></tr>"]
+        for method, members in self.groups.items():
+            seeds = ", ".join(str(r.config["run"]["seed"]) for r in members)
+            gens = sorted({r.generations for r in members})
+            rows.append(
+                f"<tr><td>{html.escape(method)}</td><td>{len(members)}</td>"
+                f"<td>{html.escape(seeds)}</td><td>{', '.join(map(str, gens))}</td></tr>"
+            )
+        if self.left_out:
+            names = ", ".join(r.path.name for r in self.left_out)
+            rows.append(f"<tr><td colspan=4>unfinished, left out: {html.escape(names)}</td></tr>")
+        return "<table>" + "".join(rows) + "</table>"
+
     def listing(self) -> str:
         """Every run as a Markdown table: method, folder, seed and generations, the unfinished
         runs (left out of the figures and tests) marked as such, last."""

@@ -68,6 +68,15 @@ class Genome:
         """The node gene with this id."""
         return self._by_id[node_id]
 
+    def __repr__(self) -> str:
+        """One line with the counts (the genes themselves are in ``nodes`` and ``connections``)."""
+        enabled = sum(1 for c in self.connections if c.enabled)
+        return (
+            f"Genome({self.n_inputs} inputs, {self.n_outputs} outputs, {len(self.nodes)} nodes, "
+            f"{len(self.connections)} connections ({enabled} enabled), complexity "
+            f"{self.complexity})"
+        )
+
     @property
     def complexity(self) -> int:
         """Neurons (inputs included) + enabled connections, as in the paper's §3.5 tables.
