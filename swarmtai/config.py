@@ -148,7 +148,9 @@ class SearchSection:
         if self.rho_schedule != "constant" and self.mode != "scalarization":
             raise SwarmtaiError("search.rho_schedule applies to search.mode = scalarization")
         if not 1 <= self.rho_patience <= 100_000:
-            raise SwarmtaiError(f"search.rho_patience must be >= 1, got {self.rho_patience}")
+            raise SwarmtaiError(
+                f"search.rho_patience must be in 1..100000, got {self.rho_patience}"
+            )
         for name in (
             "archive_probability",
             "pmcns_percentile",
@@ -160,6 +162,13 @@ class SearchSection:
         ):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise SwarmtaiError(f"search.{name} must lie in [0, 1], got {getattr(self, name)}")
+        low, high = min(self.rho_start, self.rho_end), max(self.rho_start, self.rho_end)
+        if self.rho_schedule == "adaptive" and not low <= self.rho <= high:
+            raise SwarmtaiError(  # refused, not clamped: the run would start where asked
+                f"search.rho = {self.rho:g} lies outside the adaptive schedule's range "
+                f"[{low:g}, {high:g}] (search.rho_start, search.rho_end); the schedule starts at "
+                "rho and keeps it within that range"
+            )
 
 
 @dataclass(frozen=True)

@@ -696,6 +696,11 @@ def _is_number(value: Any) -> bool:
     return (_is_int(value) or isinstance(value, float)) and np.isfinite(float(value))
 
 
+def _is_fitness(value: Any) -> bool:
+    """A fitness of the paper's tasks: a number in [0, 1] (F_a and F_s are normalised)."""
+    return _is_number(value) and 0.0 <= float(value) <= 1.0
+
+
 def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
     """Everything a resume needs, checked before anything is discarded or rewritten: the
     directory is a run, config.toml is the one it started with (hash), the checkpoint's fields
@@ -732,18 +737,24 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
             raise SwarmtaiError(f"{where}: {key} {value!r} is not a count")
     if not _is_number(checkpoint.mc):
         raise SwarmtaiError(f"{where}: mc {checkpoint.mc!r} is not a number")
-    if checkpoint.best_so_far is not None and not _is_number(checkpoint.best_so_far):
-        raise SwarmtaiError(f"{where}: best_so_far {checkpoint.best_so_far!r} is not a number")
+    if checkpoint.best_so_far is not None and not _is_fitness(checkpoint.best_so_far):
+        raise SwarmtaiError(f"{where}: best_so_far {checkpoint.best_so_far!r} is not a fitness")
     if config.search.rho_schedule == "adaptive":
         schedule = checkpoint.schedule
+        s = config.search
+        low, high = min(s.rho_start, s.rho_end), max(s.rho_start, s.rho_end)
         if (
             not isinstance(schedule, dict)
             or not _is_number(schedule.get("rho"))
-            or not (schedule.get("best") is None or _is_number(schedule.get("best")))
+            or not low <= schedule["rho"] <= high
+            or not (schedule.get("best") is None or _is_fitness(schedule.get("best")))
             or not _is_int(schedule.get("stalled"))
-            or schedule["stalled"] < 0
+            or not 0 <= schedule["stalled"] < s.rho_patience
         ):
-            raise SwarmtaiError(f"{where}: bad rho schedule state {schedule!r}")
+            raise SwarmtaiError(
+                f"{where}: bad rho schedule state {schedule!r} (rho in [{low:g}, {high:g}], "
+                f"stalled in 0..{s.rho_patience - 1})"
+            )
     try:
         rng = np.random.default_rng()
         rng.bit_generator.state = checkpoint.scoring_rng
@@ -791,7 +802,50 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         rows = -1 if values is None else n_rows(values)
         if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
+        _check_archive_values(run_dir / ARCHIVE, values, stored["generation"], config, task, g)
     return config, checkpoint
+
+
+def _check_archive_values(
+    path: Path, values: Any, generations: npt.NDArray[Any], config: Any, task: Any, g: int
+) -> None:
+    """An archive a resume may trust: dense behaviours a finite (rows, D) array of the run's
+    measure's dimension, sparse counts well-formed, finite and not negative, and one generation
+    in 0..g per row."""
+    from swarmtai.behaviours import get_behaviour
+    from swarmtai.behaviours.values import SparseCounts, n_rows
+
+    rows = n_rows(values)
+    if isinstance(values, SparseCounts):
+        indptr, counts = values.indptr, values.counts
+        if (
+            indptr.ndim != 1
+            or indptr[0] != 0
+            or np.any(np.diff(indptr) < 0)
+            or indptr[-1] != len(values.keys)
+            or len(values.keys) != len(counts)
+            or not np.all(np.isfinite(counts))
+            or np.any(counts < 0)
+        ):
+            raise SwarmtaiError(f"{path} holds malformed, negative or non-finite state counts")
+    else:
+        measure = get_behaviour(config.search.behaviour, config.run.task)
+        options = measure.options(config.search.behaviour_options)
+        width = measure.dimension(options, config.sim, task)
+        if values.ndim != 2 or (width is not None and values.shape[1] != width):
+            raise SwarmtaiError(
+                f"{path} holds behaviours of shape {values.shape}; this run's are (rows, {width})"
+            )
+        if not np.all(np.isfinite(values)):
+            raise SwarmtaiError(f"{path} holds behaviours that are not finite (NaN or inf)")
+    if (
+        generations.ndim != 1
+        or len(generations) != rows
+        or not np.issubdtype(generations.dtype, np.integer)
+        or np.any(generations < 0)
+        or np.any(generations > g)
+    ):
+        raise SwarmtaiError(f"{path}: its generations are not one of 0..{g} per row")
 
 
 def _check_generation_files(run_dir: Path, g: int) -> None:

@@ -129,10 +129,35 @@ def test_an_interrupted_adaptive_run_resumes_with_its_rho(tmp_path: Path, taichi
     checkpoint = json.loads((stopped / "checkpoint.json").read_text())
     assert checkpoint["generation"] == 2
     assert set(checkpoint["schedule"]) == {"rho", "best", "stalled"}
+    forged_dir = tmp_path / "forged"
+    shutil.copytree(stopped, forged_dir)
     evolve(config, stopped, resume=True)
     assert contents(stopped) == contents(whole)
     final = json.loads((whole / "checkpoint.json").read_text())["schedule"]
     assert 0.5 <= final["rho"] <= 1.0
+    # a forged schedule state is refused: rho outside [0.5, 1.0], a best that is no fitness, a
+    # stall as long as the patience (it is reset there)
+    from swarmtai.runs import validate_resume
+
+    path = forged_dir / "checkpoint.json"
+    for key, value in (("rho", 5.0), ("rho", -1.0), ("rho", 0.25), ("best", 7.0), ("stalled", 1)):
+        forged = json.loads(path.read_text())
+        forged["schedule"][key] = value
+        path.write_text(json.dumps(forged))
+        with pytest.raises(SwarmtaiError, match="bad rho schedule state"):
+            validate_resume(forged_dir)
+        path.write_text(json.dumps(checkpoint))
+
+
+def test_the_adaptive_schedule_starts_within_its_range() -> None:
+    """Refused, not clamped: rho_start = 0.2 makes the range [0.2, 0.5], and the preset's
+    starting rho 0.75 lies outside it."""
+    with pytest.raises(SwarmtaiError, match=r"search\.rho = 0\.75 lies outside .* \[0\.2, 0\.5\]"):
+        build_config("sharing-scalarization-adaptive", ["search.rho_start=0.2"])
+    config = build_config(
+        "sharing-scalarization-adaptive", ["search.rho_start=0.2", "search.rho=0.3"]
+    )
+    assert config.search.rho == 0.3
 
 
 @pytest.mark.parametrize(

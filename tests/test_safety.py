@@ -15,6 +15,7 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from swarmtai.runs import FAULT_ENV, write_run_config
@@ -119,6 +120,8 @@ def test_overwrite_removes_only_the_runs_own_files(run_copy: Path) -> None:
         ("archive_size", -1, "archive_size -1"),
         ("mc", "high", "mc 'high'"),
         ("best_so_far", [1], "best_so_far [1]"),
+        ("best_so_far", 5.0, "best_so_far 5.0 is not a fitness"),
+        ("best_so_far", -0.5, "best_so_far -0.5 is not a fitness"),
         ("evaluations", 2.5, "evaluations 2.5"),
         ("scoring_rng", {"state": 1}, "bad generator state"),
         ("population", {"format": "swarmtai-neat/1"}, "corrupt NEAT state"),
@@ -134,6 +137,41 @@ def test_bad_checkpoint_fields_are_refused_before_anything_changes(
     before = tree(run_copy)
     refused(swarmtai("evolve", "--resume", str(run_copy), "--quiet"), needle)
     assert tree(run_copy) == before  # run.rrd, generations.jsonl, populations: untouched
+
+
+@pytest.mark.parametrize(
+    ("forge", "needle"),
+    [
+        ("nan", "not finite (NaN or inf)"),
+        ("inf", "not finite (NaN or inf)"),
+        ("width", "holds behaviours of shape (2, 3); this run's are (rows, 2)"),
+        ("rank", "holds behaviours of shape (2,)"),
+        ("generation", "its generations are not one of 0..1 per row"),
+    ],
+)
+def test_a_forged_archive_is_refused_before_anything_changes(
+    run_copy: Path, forge: str, needle: str
+) -> None:
+    """The archive a resume would score novelty against: finite, the measure's width, a rank-2
+    array, one generation 0..g per row; anything else is refused, with run.rrd and the lock
+    untouched (the resume used to take the lock and rewrite run.rrd, then fail)."""
+    from swarmtai.runs import read_npz, write_npz
+
+    stored = read_npz(run_copy / "archive.npz")
+    behaviours, generation = stored["behaviours"], stored["generation"]
+    rows = len(generation)
+    forged = {
+        "nan": lambda b: np.where(np.arange(b.size).reshape(b.shape) == 0, np.nan, b),
+        "inf": lambda b: np.where(np.arange(b.size).reshape(b.shape) == 1, np.inf, b),
+        "width": lambda b: np.zeros((rows, 3)),
+        "rank": lambda b: np.zeros(rows),
+        "generation": lambda b: b,
+    }[forge](behaviours)
+    generations = generation + 5 if forge == "generation" else generation
+    write_npz(run_copy / "archive.npz", {"behaviours": forged, "generation": generations})
+    before = tree(run_copy)
+    refused(swarmtai("evolve", "--resume", str(run_copy), "--quiet"), needle)
+    assert tree(run_copy) == before
 
 
 @pytest.mark.parametrize("damage", ["truncate", "delete", "garbage", "reorder"])
