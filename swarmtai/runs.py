@@ -437,6 +437,15 @@ def load_run(path: str | Path) -> Run:
     else:
         archive = {"behaviours": np.zeros((0, 0)), "generation": np.zeros(0, np.int64)}
     records = read_records(run_dir)
+    if (run_dir / GENERATIONS).exists():
+        lines = _record_lines(run_dir / GENERATIONS)
+        for i, line in enumerate(lines[len(records) :], start=len(records)):
+            if line is None and i == len(lines) - 1:
+                break  # a torn last line: the run was stopped while writing it
+            raise SwarmtaiError(
+                f"{run_dir / GENERATIONS}: line {i + 1} is not a JSON object; the run's history "
+                "is damaged (a run is never analysed with some of its generations dropped)"
+            )
     numbers = [r.get("generation") for r in records]
     if numbers != list(range(len(records))):
         first = next((i for i, g in enumerate(numbers) if g != i), 0)

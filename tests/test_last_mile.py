@@ -96,6 +96,15 @@ def _break(runs: Path, how: str) -> None:
         )
     elif how == "garbage-archive":
         (runs / "run" / "archive.npz").write_bytes(b"garbage")
+    elif how == "not-an-object":  # a whole line of JSON that is no record, mid-file
+        path = runs / "run" / "generations.jsonl"
+        lines = path.read_text().splitlines(keepends=True)
+        path.write_text(lines[0] + "[1, 2]\n" + "".join(lines[1:]))
+    elif how == "truncated-population":  # read only when the tables are made
+        path = runs / "run" / "population" / "gen-0001.npz"
+        path.write_bytes(path.read_bytes()[:100])
+    elif how == "missing-population":
+        (runs / "run" / "population" / "gen-0001.npz").unlink()
 
 
 @pytest.mark.parametrize(
@@ -104,6 +113,9 @@ def _break(runs: Path, how: str) -> None:
         ("foreign-config", "not a swarmtai run's configuration"),
         ("late-start", "is generation 5, not 0"),
         ("garbage-archive", "not a valid .npz file"),
+        ("not-an-object", "line 2 is not a JSON object"),
+        ("truncated-population", "gen-0001.npz: not a valid .npz file"),
+        ("missing-population", "gen-0001.npz"),
     ],
 )
 def test_report_refuses_unreadable_runs_and_leaves_no_folder(
@@ -115,7 +127,7 @@ def test_report_refuses_unreadable_runs_and_leaves_no_folder(
     before = tree(runs)
     refused(capsys, "report", str(runs), "--out", str(tmp_path / "REP"), needle=needle)
     assert tree(runs) == before
-    assert not (tmp_path / "REP").exists()
+    assert not (tmp_path / "REP").exists()  # no folder, no marker, no half of a report
 
 
 def test_report_with_nothing_finished_leaves_no_folder(capsys, tmp_path) -> None:

@@ -26,6 +26,7 @@ the paper's Tables 2-3 do.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 from collections.abc import Callable
@@ -327,8 +328,6 @@ def write_report(
     """Write the report (see the module docstring); return the files written. Unfinished runs
     are listed and left out, unless ``unfinished``. ``loaded`` is :func:`load_tasks` of
     ``runs_dir``, when the caller has it already."""
-    from swarmtai.analysis import plots
-
     root, out = Path(runs_dir), Path(out_dir)
     check_report_dir(out)
     by_task = load_tasks(root, unfinished=unfinished) if loaded is None else loaded
@@ -340,8 +339,34 @@ def write_report(
     if not any(isinstance(r, RunSet) for r in by_task.values()):
         causes = "; ".join(str(e) for e in by_task.values()) or f"no runs under {root}"
         raise SwarmtaiError(f"nothing to report: {causes}")
+    created = not out.exists()
+    fresh = created or not any(out.iterdir())
     prepare_report_dir(out)
     written: list[Path] = []
+    try:
+        _write_report_files(by_task, root, out, som_shape, written)
+    except BaseException:  # a run that fails to read half-way leaves no half-written report
+        if fresh:
+            for path in [*written, out / REPORT_MARKER]:
+                path.unlink(missing_ok=True)
+            if created:
+                with contextlib.suppress(OSError):
+                    out.rmdir()
+        raise
+    return written
+
+
+def _write_report_files(
+    by_task: dict[str, RunSet | SwarmtaiError],
+    root: Path,
+    out: Path,
+    som_shape: tuple[int, int],
+    written: list[Path],
+) -> None:
+    """The report's figures, tables and report.md (:func:`write_report`), each appended to
+    ``written`` once written."""
+    from swarmtai.analysis import plots
+
     markdown = ["# swarmtai report", "", f"Runs under `{root}`.", ""]
     for task, runs in by_task.items():
         if isinstance(runs, SwarmtaiError):
@@ -466,4 +491,3 @@ def write_report(
     written.append(path)
     if len(written) == 1:
         raise SwarmtaiError(f"nothing to report under {root}")
-    return written
