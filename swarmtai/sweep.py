@@ -223,6 +223,13 @@ def sweep(
     from swarmtai.runs import run_dir_name
 
     pairs = [(p, s) for s in seeds for p in presets] if order is None else list(order)
+    twice = sorted({f"{p} seed {s}" for p, s in pairs if pairs.count((p, s)) > 1})
+    if twice:
+        raise SwarmtaiError(
+            f"{twice[0]} is asked for twice (a preset given twice?); give each preset once"
+        )
+    if resources.address is not None:
+        check_address(resources.address)
     specs = [RunSpec(p, s, out / run_dir_name(p, s)) for p, s in pairs]
     configs = [build_config(x.preset, overrides, {**shortcuts, "run.seed": x.seed}) for x in specs]
     states = [plan(x, c) for x, c in zip(specs, configs, strict=True)]
@@ -237,6 +244,7 @@ def sweep(
         try:
             _start_ray(ray, resources, env, neutral)
             signals.install()  # again: ray.init puts its own crash handler on SIGTERM
+            check_grantable(ray.cluster_resources(), resources)
             task = ray.remote(
                 num_cpus=resources.cpus_per_run, num_gpus=resources.gpus_per_run, max_retries=2
             )(run_one)
@@ -265,6 +273,47 @@ def sweep(
     if signals.caught:
         raise StoppedError(kept_summary(specs, budgets), signals.caught)
     return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
+
+
+def check_address(address: str) -> None:
+    """A Ray address a sweep can use: ``auto``, ``local``, ``ray://HOST:PORT`` (Ray Client), or
+    ``HOST:PORT`` of a head node that answers (tried for 5 s, so a wrong address is an error
+    at once rather than Ray's warnings and a wait)."""
+    import socket
+
+    if address in ("auto", "local"):
+        return
+    target = address.removeprefix("ray://")
+    host, _, port = target.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise SwarmtaiError(
+            f"--address must be auto, HOST:PORT or ray://HOST:PORT with a port number, "
+            f"got {address!r}"
+        )
+    if address.startswith("ray://"):
+        return
+    try:
+        with socket.create_connection((host, int(port)), timeout=5):
+            pass
+    except OSError as exc:
+        raise SwarmtaiError(
+            f"no Ray head node answers at {address} ({exc.strerror or exc}); start one there "
+            "with `ray start --head`, or leave --address out for a local Ray instance"
+        ) from None
+
+
+def check_grantable(available: dict[str, float], resources: Resources) -> None:
+    """A run's request must fit the cluster, or Ray would wait for it forever."""
+    for name, asked, flag in (
+        ("CPU", resources.cpus_per_run, "--cpus-per-run"),
+        ("GPU", resources.gpus_per_run, "--gpus-per-run"),
+    ):
+        have = float(available.get(name, 0.0))
+        if asked > have:
+            raise SwarmtaiError(
+                f"{flag} {asked:g} cannot be granted: the Ray cluster has {have:g} {name}s "
+                f"in all, so no run would ever start"
+            )
 
 
 def _start_ray(ray: Any, resources: Resources, env: dict[str, str], neutral: str) -> None:

@@ -157,3 +157,63 @@ def test_stopped_sweeps_say_what_they_kept_and_restarts_say_resuming(tmp_path: P
     assert "*** SIGTERM received" not in err
     assert "Traceback" not in err
     assert not (out / "report").exists()  # nothing is reported from a stopped study
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "swarmtai.cli", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (
+            ["sweep", "--preset", "tiny-sharing", "--preset", "tiny-sharing", "--seeds", "0"],
+            "tiny-sharing seed 0 is asked for twice",
+        ),
+        (
+            ["reproduce", "--presets", "tiny-sharing", "--presets", "tiny-sharing", "--seeds", "1"],
+            "tiny-sharing seed 0 is asked for twice",
+        ),
+        (["reproduce", "--address", "not-a-host:xyz"], "--address must be auto, HOST:PORT"),
+        (["sweep", "--preset", "tiny-sharing", "--seeds", "0", "--address", "h:0"], "port number"),
+        (["reproduce", "--address", "127.0.0.1:1"], "no Ray head node answers at 127.0.0.1:1"),
+    ],
+)
+def test_a_sweep_that_cannot_start_says_so_and_writes_nothing(
+    tmp_path: Path, args: list[str], needle: str
+) -> None:
+    """A preset given twice (it aborted and left a lock), an address that is no address or where
+    nothing answers (a traceback, or Ray's warnings and a wait): one error line, no folder."""
+    out = tmp_path / "out"
+    done = cli(*args, "--out", str(out))
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith("error: ")
+    assert done.stderr.count("\n") == 1
+    assert needle in done.stderr
+    assert not out.exists()
+
+
+def test_a_request_the_cluster_cannot_grant_is_refused(tmp_path: Path) -> None:
+    """--cpus-per-run beyond the cluster's CPUs used to wait forever."""
+    out = tmp_path / "out"
+    done = cli(
+        "sweep",
+        "--preset",
+        "tiny-sharing",
+        "--seeds",
+        "0",
+        "--cpus-per-run",
+        "100",
+        "--out",
+        str(out),
+    )
+    assert done.returncode == 2, done.stderr
+    lines = [line for line in done.stderr.splitlines() if line.startswith("error: ")]
+    assert lines == [
+        f"error: --cpus-per-run 100 cannot be granted: the Ray cluster has {os.cpu_count()} CPUs "
+        "in all, so no run would ever start"
+    ]
+    assert "Traceback" not in done.stderr
+    assert not out.exists()
