@@ -243,6 +243,7 @@ def check_behaviour(config: Config) -> None:
     behaviour = get_behaviour(s.behaviour, config.run.task)
     options = behaviour.options(s.behaviour_options)
     behaviour.check(options, config.sim)
+    behaviour.check_task(options, get_task(config.run.task, config.run.robots))
     if s.behaviour_weights or s.behaviour_scaling != "none":
         task = get_task(config.run.task, config.run.robots)
         size = behaviour.dimension(options, config.sim, task)

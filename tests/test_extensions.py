@@ -163,7 +163,8 @@ def test_the_adaptive_schedule_starts_within_its_range() -> None:
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        (["search.behaviour_options={bins = 20}"], "bins must be in 2..12"),
+        (["search.behaviour_options={bins = 20}"], "bins = 20 is too many for sharing"),
+        (["search.behaviour_options={bins = 1}"], "bins must be in 2..1000"),
         (["search.behaviour_options={colour = 1}"], "unknown key search.behaviour_options.colour"),
         (["search.behaviour_weights=[1.0]"], "state-count \\(sparse counts\\)"),
         (["search.behaviour_scaling=archive-spread"], "apply to vector behaviours"),
@@ -258,3 +259,29 @@ def test_any_behaviour_options_build_or_fail_in_one_line(
         assert "\n" not in message
     else:
         assert config.search.behaviour == behaviour
+
+
+def test_the_state_key_width_comes_from_the_task() -> None:
+    """A state of V values in b levels is the base-b number of its levels, one int64 key: b^V
+    must stay below 2^63 = 9.22e18. Sharing's 17 values: 13^17 = 8.65e18 fits, 14^17 = 3.05e19
+    does not; aggregation's 12: 38^12 = 9.0e18 fits, 39^12 = 1.2e19 not; one more sharing
+    input (18 values) would allow 11 (11^18 = 5.6e18; 12^18 = 2.7e19 overflows, as 12 levels,
+    the old fixed limit, would have silently)."""
+    from swarmtai.sim.states import max_bins, state_keys
+
+    assert (max_bins(17), max_bins(12), max_bins(18)) == (13, 38, 11)
+    assert 13**17 < 2**63 <= 14**17
+    assert build_config("sharing-ns-state-count", ["search.behaviour_options={bins = 13}"])
+    with pytest.raises(
+        SwarmtaiError, match="states of 17 values pack into an int64 key for at most 13"
+    ):
+        build_config("sharing-ns-state-count", ["search.behaviour_options={bins = 14}"])
+    assert build_config("aggregation-ns-state-count", ["search.behaviour_options={bins = 38}"])
+    with pytest.raises(
+        SwarmtaiError, match="states of 12 values pack into an int64 key for at most 38"
+    ):
+        build_config("aggregation-ns-state-count", ["search.behaviour_options={bins = 39}"])
+    top = np.ones((1, 17), np.float32)  # every value at its highest level, 12 of 0..12
+    assert state_keys(top, np.array([True]), 13).tolist() == [13**17 - 1]  # exact, no overflow
+    with pytest.raises(ValueError, match="overflow an int64 key"):
+        state_keys(np.ones((1, 18), np.float32), np.array([True]), 12)

@@ -62,6 +62,10 @@ class Behaviour(ABC):
         """Raise a SwarmtaiError if it cannot be computed for trials of ``params`` (by
         default every trial will do)."""
 
+    def check_task(self, options: Any, task: Any) -> None:  # noqa: B027 (optional hook)
+        """Raise a SwarmtaiError if it cannot be computed for ``task``'s robots (by default any
+        task will do)."""
+
     def dimension(self, options: Any, params: SimParams, task: Any) -> int | None:
         """Components of its vectors for ``task`` (None: sparse counts, no fixed size)."""
         return None

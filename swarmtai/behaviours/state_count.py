@@ -31,7 +31,7 @@ from swarmtai.behaviours.values import SparseCounts, Values
 from swarmtai.errors import SwarmtaiError
 from swarmtai.sim.params import SimParams
 from swarmtai.sim.result import SimResult
-from swarmtai.sim.states import MAX_BINS, StateSampling
+from swarmtai.sim.states import StateSampling, max_bins, vector_size
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
@@ -54,9 +54,10 @@ class StateCountOptions:
     def __post_init__(self) -> None:
         if not 1 <= self.every <= 100_000:
             raise SwarmtaiError(f"search.behaviour_options.every must be >= 1, got {self.every}")
-        if not 2 <= self.bins <= MAX_BINS:
+        if not 2 <= self.bins <= 1000:
             raise SwarmtaiError(
-                f"search.behaviour_options.bins must be in 2..{MAX_BINS}, got {self.bins}"
+                f"search.behaviour_options.bins must be in 2..1000, got {self.bins} (and "
+                "within what the task's state keys hold)"
             )
         if not 0.0 <= self.cutoff < 1.0:
             raise SwarmtaiError(
@@ -141,6 +142,18 @@ class StateCount(Behaviour):
     name: ClassVar[str] = "state-count"
     sparse: ClassVar[bool] = True
     Options: ClassVar[type] = StateCountOptions
+
+    def check_task(self, options: Any, task: Any) -> None:
+        """A state of the task's V values in ``bins`` levels is one int64 key (the levels as
+        base-``bins`` digits): ``bins ** V`` must stay below 2^63, so at most
+        :func:`~swarmtai.sim.states.max_bins` levels (13 for sharing, 38 for aggregation)."""
+        size = vector_size(task.spec)
+        most = max_bins(size)
+        if options.bins > most:
+            raise SwarmtaiError(
+                f"search.behaviour_options.bins = {options.bins} is too many for {task.name}: "
+                f"its states of {size} values pack into an int64 key for at most {most} levels"
+            )
     source: ClassVar[str] = "combined state count (Gomes & Christensen, GECCO 2013)"
 
     def sampling(self, options: Any) -> StateSampling:

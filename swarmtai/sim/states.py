@@ -34,8 +34,18 @@ from swarmtai.sim.layout import SECTORS, STOP_THRESHOLD, WorldSpec
 
 EFFECTORS = 3
 """Left wheel, right wheel, stop flag: the last three values of every state vector."""
-MAX_BINS = 12
-"""The most discretisation levels: a 17-value state of 12 levels packs into an int64 key."""
+KEY_LIMIT = 2**63
+"""A state key is an int64: the ``bins ** size`` keys 0..bins^size - 1 must stay below this."""
+
+
+def max_bins(size: int) -> int:
+    """The most discretisation levels whose keys of ``size``-value states fit an int64: 13 for
+    sharing's 17 values (13^17 = 8.7e18 < 2^63 = 9.2e18, 14^17 = 3.1e19 is not), 38 for
+    aggregation's 12."""
+    bins = 2
+    while (bins + 1) ** size < KEY_LIMIT:
+        bins += 1
+    return bins
 
 
 @dataclass(frozen=True)
@@ -51,8 +61,8 @@ class StateSampling:
     def __post_init__(self) -> None:
         if self.every < 1:
             raise ValueError(f"state sampling needs every >= 1, not {self.every}")
-        if self.bins != 0 and not 2 <= self.bins <= MAX_BINS:
-            raise ValueError(f"state bins must be 0 or 2..{MAX_BINS}, not {self.bins}")
+        if self.bins != 0 and self.bins < 2:
+            raise ValueError(f"state bins must be 0 or at least 2, not {self.bins}")
         if self.windows < 0:
             raise ValueError(f"state windows must be >= 0, not {self.windows}")
 
@@ -142,7 +152,10 @@ def state_keys(
 ) -> npt.NDArray[np.int64]:
     """(..., V) -> (...) one key per state: its levels as the digits of a base-``bins`` number
     (value ``j`` the ``j``-th digit), exact and collision-free (the original hashed the levels,
-    where two patterns could merge); -1 for a dead robot (one "dead" state)."""
+    where two patterns could merge); -1 for a dead robot (one "dead" state). ``bins`` must be
+    at most :func:`max_bins` of V (the configuration refuses more)."""
+    if bins > max_bins(vectors.shape[-1]):
+        raise ValueError(f"{bins} levels of {vectors.shape[-1]} values overflow an int64 key")
     digits = levels(vectors, bins)
     weights = np.int64(bins) ** np.arange(digits.shape[-1], dtype=np.int64)
     return np.where(np.asarray(alive), digits @ weights, np.int64(-1))
