@@ -154,6 +154,7 @@ class StateCount(Behaviour):
                 f"search.behaviour_options.bins = {options.bins} is too many for {task.name}: "
                 f"its states of {size} values pack into an int64 key for at most {most} levels"
             )
+
     source: ClassVar[str] = "combined state count (Gomes & Christensen, GECCO 2013)"
 
     def sampling(self, options: Any) -> StateSampling:
