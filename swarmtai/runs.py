@@ -811,16 +811,31 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         rows = -1 if values is None else n_rows(values)
         if rows < checkpoint.archive_size or "generation" not in stored:
             raise SwarmtaiError(f"{run_dir / ARCHIVE} holds fewer rows than the checkpoint needs")
-        _check_archive_values(run_dir / ARCHIVE, values, stored["generation"], config, task, g)
+        _check_archive_values(
+            run_dir / ARCHIVE,
+            values,
+            stored["generation"],
+            config,
+            task,
+            g,
+            checkpoint.archive_size,
+        )
     return config, checkpoint
 
 
 def _check_archive_values(
-    path: Path, values: Any, generations: npt.NDArray[Any], config: Any, task: Any, g: int
+    path: Path,
+    values: Any,
+    generations: npt.NDArray[Any],
+    config: Any,
+    task: Any,
+    g: int,
+    kept: int,
 ) -> None:
     """An archive a resume may trust: dense behaviours a finite (rows, D) array of the run's
-    measure's dimension, sparse counts well-formed, finite and not negative, and one generation
-    in 0..g per row."""
+    measure's dimension, sparse counts well-formed, finite and not negative, one generation per
+    row, and the ``kept`` rows the checkpoint goes on with added in generations 0..g (rows after
+    them are a later generation's, written before a crash, and are discarded)."""
     from swarmtai.behaviours import get_behaviour
     from swarmtai.behaviours.values import SparseCounts, n_rows
 
@@ -851,8 +866,8 @@ def _check_archive_values(
         generations.ndim != 1
         or len(generations) != rows
         or not np.issubdtype(generations.dtype, np.integer)
-        or np.any(generations < 0)
-        or np.any(generations > g)
+        or np.any(generations[:kept] < 0)
+        or np.any(generations[:kept] > g)
     ):
         raise SwarmtaiError(f"{path}: its generations are not one of 0..{g} per row")
 

@@ -167,9 +167,16 @@ def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Pat
     levels = (out / "sharing-complexity.csv").read_text().splitlines()
     assert [row.split(",")[0] for row in levels[1:]] == ["0.2", "0.4", "0.6", "0.8", "0.9"]
     tests = (out / "sharing-complexity-tests.csv").read_text().splitlines()
-    assert tests[0] == "fitness level,method A,method B,U of method A,p-value,note"
-    assert [row.split(",")[1:3] for row in tests[1:]] == [["PMCNS-simple", "Fit"]] * 5
-    assert all(row.split(",")[3:5] == ["", ""] for row in tests[1:])  # never a test on 2 vs 2
+    assert tests[0] == "reading,fitness level,method A,method B,U of method A,p-value,note"
+    assert [row.split(",")[0] for row in tests[1:]] == ["best"] * 5 + ["all"] * 5  # both readings
+    assert [row.split(",")[2:4] for row in tests[1:]] == [["PMCNS-simple", "Fit"]] * 10
+    assert all(row.split(",")[4:6] == ["", ""] for row in tests[1:])  # never a test on 2 vs 2
+    assert (
+        (out / "sharing-complexity-all.csv")
+        .read_text()
+        .splitlines()[0]
+        .startswith("fitness level,Fit runs,Fit generation,Fit complexity,")
+    )
     report = (out / "report.md").read_text()
     assert "No per-generation tests: no pair of methods has runs enough" in report
     assert "fitness in evolution (the harmonic mean of the run's trials)" in report

@@ -305,7 +305,8 @@ TITLES = {
     "(post-evaluated, two-sided)",
     "complexity": "Tables 2-3 over each generation's best individual (the reading the original "
     "code allows, compared with the paper first): the least complex generation-best at or above "
-    "each fitness level, fitness in evolution (the run's trials combined) -- runs reaching the "
+    "each fitness level, fitness in evolution (the harmonic mean of the run's trials) -- runs "
+    "reaching the "
     "level, mean generation, mean complexity (neurons + enabled connections) -- and, ours and "
     "not the paper's, the mean first generation whose best reaches the level (a lower bound of "
     "the generation column by construction)",
