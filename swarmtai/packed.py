@@ -72,13 +72,16 @@ def stored_dtype(name: str, array: npt.NDArray[Any]) -> npt.DTypeLike:
     return array.dtype
 
 
-def lzma_npz_bytes(arrays: dict[str, npt.NDArray[Any]]) -> bytes:
-    """A .npz with LZMA-compressed members and fixed timestamps (``np.load`` reads it)."""
+def npz_bytes(arrays: dict[str, npt.NDArray[Any]], compression: int = zipfile.ZIP_STORED) -> bytes:
+    """A .npz with fixed timestamps (np.savez stamps the current time), so identical arrays give
+    identical bytes: uncompressed (every generation of a running run) or, with
+    ``compression=zipfile.ZIP_LZMA``, LZMA-compressed members (a packed run; ``np.load`` reads
+    both)."""
     buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_LZMA) as zf:
+    with zipfile.ZipFile(buffer, "w", compression) as zf:
         for name in sorted(arrays):
             info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.compress_type = zipfile.ZIP_LZMA
+            info.compress_type = compression
             member = io.BytesIO()
             np.lib.format.write_array(
                 member, np.ascontiguousarray(arrays[name]), allow_pickle=False
@@ -146,13 +149,13 @@ def write_packed(
     """Write a packed run's files, each atomically, the manifest last."""
     if len(populations) != len(best_genomes):
         raise SwarmtaiError("a packed run needs one best genome per generation")
-    data = lzma_npz_bytes(population_arrays(populations))
+    data = npz_bytes(population_arrays(populations), zipfile.ZIP_LZMA)
     write_atomic(run_dir / POPULATION, lambda fh: fh.write(data))
     lines = "".join(json.dumps(genome) + "\n" for genome in best_genomes)
     best = lzma.compress(lines.encode("utf-8"), preset=XZ_PRESET)
     write_atomic(run_dir / BEST, lambda fh: fh.write(best))
     if archive is not None:
-        archive_bytes = lzma_npz_bytes(archive)
+        archive_bytes = npz_bytes(archive, zipfile.ZIP_LZMA)
         write_atomic(run_dir / PACKED_ARCHIVE, lambda fh: fh.write(archive_bytes))
     checkpoint = lzma.compress(checkpoint_text.encode("utf-8"), preset=XZ_PRESET)
     write_atomic(run_dir / PACKED_CHECKPOINT, lambda fh: fh.write(checkpoint))

@@ -29,7 +29,6 @@ from __future__ import annotations
 import contextlib
 import errno
 import hashlib
-import io
 import json
 import lzma
 import os
@@ -52,6 +51,7 @@ from swarmtai.packed import (
     MANIFEST,
     PACKED_FILES,
     is_packed,
+    npz_bytes,
     read_manifest,
     read_packed_best,
     read_packed_checkpoint_text,
@@ -71,20 +71,6 @@ CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING, MARKER, LOCK = (
 )
 GENERATION_FILE = re.compile(r"gen-\d{4,}\.(npz|json)")
 """Names of the per-generation files in ``population/`` and ``best/``."""
-
-
-def npz_bytes(arrays: dict[str, npt.NDArray[Any]]) -> bytes:
-    """An uncompressed .npz with fixed timestamps (np.savez stamps the current time)."""
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_STORED) as zf:
-        for name in sorted(arrays):
-            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-            member = io.BytesIO()
-            np.lib.format.write_array(
-                member, np.ascontiguousarray(arrays[name]), allow_pickle=False
-            )
-            zf.writestr(info, member.getvalue())
-    return buffer.getvalue()
 
 
 def write_npz(path: Path, arrays: dict[str, npt.NDArray[Any]]) -> None:
@@ -301,6 +287,8 @@ class Run:
         default=None, repr=False, compare=False
     )
     """A packed run's population arrays, read once (:mod:`swarmtai.packed`)."""
+    _packed_best: list[Any] | None = field(default=None, repr=False, compare=False)
+    """A packed run's best genomes (JSON objects), decompressed once."""
 
     @property
     def packed(self) -> bool:
@@ -403,7 +391,9 @@ class Run:
             raise SwarmtaiError(f"{self.path} has generations 0..{self.generations - 1}, not {g}")
         if not self.packed:
             return load_genome(best_path(self.path, g))
-        genomes = read_packed_best(self.path)
+        if self._packed_best is None:
+            self._packed_best = read_packed_best(self.path)
+        genomes = self._packed_best
         if g >= len(genomes):
             raise SwarmtaiError(f"{self.path}: its packed best genomes stop before generation {g}")
         return genome_from_dict(genomes[g])
