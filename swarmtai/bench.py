@@ -145,15 +145,83 @@ def load_evolved(path: Path) -> list[Genome]:
     """The genomes of a population file, or a run directory's latest population (from its
     checkpoint)."""
     from swarmtai.errors import SwarmtaiError
-    from swarmtai.neat.genome_json import genome_from_dict, load_population
+    from swarmtai.neat.genome_json import genomes_from_list, load_population
     from swarmtai.runs import is_run_dir, read_checkpoint
 
     if path.is_dir():
         checkpoint = read_checkpoint(path) if is_run_dir(path) else None
         if checkpoint is None:
             raise SwarmtaiError(f"{path} is not a run directory with a finished generation")
-        return [genome_from_dict(g) for g in checkpoint.population["genomes"]]
+        population = checkpoint.population
+        genomes = population.get("genomes") if isinstance(population, dict) else None
+        return genomes_from_list(genomes, f"{path}'s checkpoint")
     return load_population(path)
+
+
+def load_task_population(path: Path, task_name: str) -> list[Genome]:
+    """:func:`load_evolved`, refused unless its genomes are ``task_name``'s."""
+    from swarmtai.errors import SwarmtaiError
+
+    population = load_evolved(path)
+    found = task_of(population[0])
+    if found != task_name:
+        raise SwarmtaiError(f"{path} holds {found} genomes, not {task_name} genomes")
+    return population
+
+
+SECONDS_PER_GENE_STEP = 1e-9
+"""What one node or connection gene adds to a Taichi robot-step on one CPU thread: 20 genomes
+of 20000 hidden nodes and 40000 connections ran at 0.02 M robot-steps/s (sharing, on this
+project's 2-core development machine), where fully connected ones run at 4-18 M/s."""
+REFERENCE_SECONDS_PER_GENE_STEP = 1.7e-6
+"""The same for the NumPy reference: 0.01 k robot-steps/s for those genomes."""
+MAX_BENCH_SECONDS = 3600.0
+"""The longest estimated time ``bench sim`` starts on an evolved population."""
+
+
+def check_bench_fits(
+    *,
+    tasks: tuple[str, ...],
+    genomes: int,
+    trials: int,
+    steps: int,
+    repeats: int,
+    reference_worlds: int,
+    reference_steps: int,
+    evolved: list[Genome] | None = None,
+) -> None:
+    """Refuse a ``bench sim`` whose batches cannot fit in memory (an evolved population's
+    largest network, for every genome, as the flattened batch lays it out) or whose
+    measurement would take more than :data:`MAX_BENCH_SECONDS`: robot-steps x the task's time
+    per robot-step and the time per gene, in Taichi (every timed run and the compiling one)
+    and in the reference, for the random and moving cases (fully connected genomes) and the
+    evolved one; before anything is compiled."""
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.progress import duration
+    from swarmtai.resources import check_batch
+
+    if evolved is not None:
+        tasks, genomes = (task_of(evolved[0]),), len(evolved)
+    seconds = 0.0
+    for name in tasks:
+        task = get_task(name)
+        full = task.n_inputs * task.n_outputs + task.n_inputs + task.n_outputs
+        cases_genes: list[float] = [full, full]
+        if evolved is not None:
+            nodes = max(len(g.nodes) for g in evolved)
+            check_batch(genomes * trials, task.n_robots, 1, nodes=nodes, inputs=task.n_inputs)
+            cases_genes.append(sum(len(g.nodes) + len(g.connections) for g in evolved) / genomes)
+        robot_steps = genomes * trials * task.n_robots * steps * (repeats + 1)
+        reference_robot_steps = reference_worlds * task.n_robots * reference_steps
+        for genes in cases_genes:
+            seconds += robot_steps * (task.seconds_per_robot_step + genes * SECONDS_PER_GENE_STEP)
+            seconds += reference_robot_steps * genes * REFERENCE_SECONDS_PER_GENE_STEP
+    if seconds > MAX_BENCH_SECONDS:
+        raise SwarmtaiError(
+            f"this benchmark would take about {duration(seconds)} ({genomes} genomes x {trials} "
+            f"trials x {steps} steps x {repeats} repeats, {reference_worlds} x {reference_steps} "
+            "in the reference); use fewer genomes, trials, steps, repeats or reference steps"
+        )
 
 
 def format_sim(result: dict[str, Any]) -> str:

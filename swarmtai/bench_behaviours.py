@@ -61,7 +61,7 @@ def bench_behaviours(
     seed: int = 0,
 ) -> dict[str, Any]:
     """Seconds per phase of a generation with each measure (module docstring)."""
-    from swarmtai.bench import load_evolved
+    from swarmtai.bench import load_task_population
 
     rng = np.random.default_rng(seed)
     out: dict[str, Any] = {"arch": arch, "genomes": genomes, "trials": trials, "steps": steps}
@@ -70,7 +70,7 @@ def bench_behaviours(
     for name in tasks:
         task = get_task(name)
         params = SimParams(steps=steps)  # the paper's other values
-        population = load_evolved(benchmarks / f"{name}-evolved.json.gz")
+        population = load_task_population(benchmarks / f"{name}-evolved.json.gz", name)
         members = [population[i % len(population)] for i in range(genomes)]
         batch = flatten([compile_genome(g) for g in members])
         poses = random_poses(trials, task.n_robots, params, rng, energy=task.energy)

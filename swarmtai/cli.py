@@ -646,11 +646,21 @@ def bench_sim_command(
     arch: str,
 ) -> None:
     """Robot-steps per second of the Taichi step and of the NumPy reference, both tasks."""
-    from swarmtai.bench import bench_sim, format_sim, load_evolved, task_of
+    from swarmtai.bench import bench_sim, check_bench_fits, format_sim, load_evolved, task_of
 
     evolved = None if population_path is None else load_evolved(population_path)
     if evolved is not None and tasks and task_of(evolved[0]) not in tasks:
         raise SwarmtaiError(f"{population_path} holds {task_of(evolved[0])} genomes")
+    check_bench_fits(
+        tasks=tasks or tuple(TASKS),
+        genomes=genomes,
+        trials=trials,
+        steps=steps,
+        repeats=repeats,
+        reference_worlds=reference_worlds,
+        reference_steps=reference_steps,
+        evolved=evolved,
+    )
 
     result = bench_sim(
         arch=arch,

@@ -366,9 +366,11 @@ def apply_overrides(
     sections: Sequence[str] = tuple(SECTIONS),
 ) -> dict[str, Any]:
     """Write ``--set section.key=value`` overrides, then shortcut options (``section.key`` ->
-    value, None: not given), into the section tables of ``data``. A key given twice, by two
-    overrides or an override and a shortcut, is an error, and so is a section outside
-    ``sections`` or a section of ``data`` that is not a table."""
+    value, None: not given), into the section tables of ``data``; ``section.key.inner=value``
+    sets one key of a table-valued key (``search.behaviour_options.bins=3``). A key given
+    twice, by two overrides or an override and a shortcut (or a table and one of its keys), is
+    an error, and so is a section outside ``sections`` or a section of ``data`` that is not a
+    table."""
     given: dict[str, str] = {}
 
     def put(section: str, key: str, value: Any, how: str) -> None:
@@ -378,12 +380,20 @@ def apply_overrides(
         if not isinstance(table, dict):
             raise SwarmtaiError(f"[{section}] must be a table of keys")
         target = f"{section}.{key}"
-        if target in given:
-            raise SwarmtaiError(
-                f"{how} and {given[target]} both set {target}: one key given twice; give one"
-            )
+        for other in given:  # the same key, or a table and one of its keys
+            if target == other or target.startswith(other + ".") or other.startswith(target + "."):
+                shown = min(target, other, key=len)
+                raise SwarmtaiError(
+                    f"{how} and {given[other]} both set {shown}: one key given twice; give one"
+                )
         given[target] = how
-        table[key] = value
+        *outer, last = key.split(".")
+        for name in outer:  # search.behaviour_options.bins: a key of a table-valued key
+            inner = table.setdefault(name, {})
+            if not isinstance(inner, dict):
+                raise SwarmtaiError(f"{how}: {section}.{name} is not a table of keys")
+            table = inner
+        table[last] = value
 
     for item in overrides:
         section, key, value = parse_override(item)

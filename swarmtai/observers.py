@@ -161,6 +161,23 @@ class ProgressObserver:
         self.began = time.perf_counter()
         if info.start_generation:
             self._line(f"resuming {info.run_dir} at generation {info.start_generation}", end="\n")
+        self._line(self.first_line(info))
+
+    @staticmethod
+    def first_line(info: RunInfo) -> str:
+        """What the first generation does while nothing else is printed: the simulator
+        compiles (a few seconds on a CPU), then the population is evaluated, with the
+        configuration's rough time per generation on one core."""
+        from swarmtai.resources import generation_seconds
+
+        c = info.config
+        each = generation_seconds(c)
+        per = "under a second" if each < 1 else f"about {duration(each)}"
+        return (
+            f"gen {info.start_generation}/{c.run.generations - 1}: compiling the simulator, then "
+            f"{c.neat.population} genomes x {c.run.trials} trials x {c.sim.steps} steps "
+            f"({per} a generation on one core, once compiled)"
+        )
 
     def generation(self, data: GenerationData) -> None:
         r = data.record

@@ -30,6 +30,10 @@ class RunProgress:
     best_so_far: float | None = None
     first: int | None = None
     """The first generation this sweep computed (later than 0 for a resumed run)."""
+    timed_seconds: float = 0.0
+    timed: int = 0
+    """Seconds and number of the generations this sweep computed after the first (whose time
+    holds Ray's start and the kernels' compilation), as the run measured them."""
 
 
 @dataclass
@@ -40,8 +44,9 @@ class SweepProgress:
     began: float
     done: set[str] = field(default_factory=set)
     seconds_per_generation: float | None = None
-    """The mean time of one run's generation as stored by earlier sweeps (None: nothing
-    stored); the ETA uses it until this sweep has measured WARMUP generations per slot."""
+    """The mean time of one run's generation as stored by earlier sweeps, or failing that
+    estimated from the configurations (None: neither); the ETA uses it until this sweep has
+    timed WARMUP generations per slot, and weighs it in after."""
     slots: int = 1
     """How many runs compute at once."""
 
@@ -60,15 +65,23 @@ class SweepProgress:
         return cls(runs, now, seconds_per_generation=seconds_per_generation, slots=slots)
 
     def report(
-        self, name: str, generation: int, best_so_far: float | None, first: int | None = None
+        self,
+        name: str,
+        generation: int,
+        best_so_far: float | None,
+        first: int | None = None,
+        timed: tuple[float, int] = (0.0, 0),
     ) -> None:
         """A run finished ``generation``, having started this sweep at ``first`` (default: the
-        first generation it reported). Reports may arrive late or twice: the latest wins."""
+        first generation it reported), and timed ``timed`` = (seconds, generations) of the
+        later ones. Reports may arrive late or twice: the latest wins."""
         run = self.runs[name]
         if run.first is None:
             run.first = generation if first is None else first
         if generation >= run.generation:
             run.generation, run.best_so_far = generation, best_so_far
+            if timed[1] >= run.timed:
+                run.timed_seconds, run.timed = float(timed[0]), int(timed[1])
 
     def finish(self, name: str, generation: int, best_so_far: float | None) -> None:
         """A run is complete (or was already: then it computed nothing in this sweep)."""
@@ -82,21 +95,29 @@ class SweepProgress:
         return [r for n, r in self.runs.items() if n not in self.done and r.first is not None]
 
     def eta(self, now: float) -> float | None:
-        """Seconds left: 0 when nothing is left. At the rate this sweep has computed
-        generations once it has computed WARMUP of them per slot; before that (when Ray's start
-        and the kernels' compilation weigh on the rate) from the stored time per generation,
-        ``slots`` runs at a time; None when neither is known."""
+        """Seconds left: 0 when nothing is left, else the generations left x the time of one
+        run's generation / the runs that can compute at once (``slots``, or fewer when fewer
+        runs are left). The time of a generation is the runs' own (each run's first generation
+        in this sweep left out: Ray's start and the kernels' compilation would weigh on it as
+        they did on a rate taken from the clock) from WARMUP of them per slot on, averaged
+        with the stored (or estimated) one, which counts as WARMUP x slots generations; before
+        that the stored or estimated one; None when there is none of them."""
         left = sum(r.generations - 1 - r.generation for r in self.runs.values())
         if left <= 0:
             return 0.0
-        started = [r for r in self.runs.values() if r.first is not None]
-        computed = sum(r.generation - (r.first or 0) + 1 for r in started)
-        measured = computed > 0 and now > self.began
-        if self.seconds_per_generation is not None and computed < self.WARMUP * self.slots:
-            return left * self.seconds_per_generation / self.slots
-        if not measured:
+        seconds = sum(r.timed_seconds for r in self.runs.values())
+        timed = sum(r.timed for r in self.runs.values())
+        prior, weight = self.seconds_per_generation, self.WARMUP * self.slots
+        if prior is not None and timed < weight:
+            each = prior
+        elif prior is not None:
+            each = (seconds + prior * weight) / (timed + weight)
+        elif timed:
+            each = seconds / timed
+        else:
             return None
-        return left * (now - self.began) / computed
+        unfinished = sum(r.generation < r.generations - 1 for r in self.runs.values())
+        return left * each / max(1, min(self.slots, unfinished))
 
     def line(self, now: float) -> str:
         """``sweep 12m30s: 3 done, 2 running, 13 left | sharing-fit-s3 gen 45/199 best 0.2130 |

@@ -71,18 +71,52 @@ def check_batch(
     inputs: int,
     trace: bool = False,
     trace_copies: int = 1,
+    recorded: int = 0,
 ) -> None:
-    """Raise a SwarmtaiError when the batch would need more memory than is available."""
-    need = batch_bytes(
+    """Raise a SwarmtaiError when the batch, and the ``recorded`` bytes of its samples and
+    behaviours (:func:`recorded_bytes`), would need more memory than is available."""
+    need = recorded + batch_bytes(
         worlds, robots, steps, nodes=nodes, inputs=inputs, trace=trace, trace_copies=trace_copies
     )
     have = available_memory()
     if need > have:
         what = f"{worlds} worlds x {robots} robots" + (f" x {steps} traced steps" * trace)
+        if recorded:
+            what += f" x {steps} steps, with their samples and behaviours,"
         raise SwarmtaiError(
             f"{what} needs about {_gib(need)} of memory, but {_gib(have)} is available; "
-            "use fewer genomes, trials, robots or steps"
+            "use fewer genomes, trials, robots or steps (or sample less often)"
         )
+
+
+def recorded_bytes(config: Any, task: Any) -> int:
+    """Estimated bytes of what a generation records beside the robots' state, for a run of
+    ``config`` on ``task``: the position samples (float32 on the simulator, float64 once read),
+    the state keys and window sums its behaviour measure asks the simulator for (held there
+    and once read), and its behaviour vectors, per trial and in an archive of the expected
+    size after the last generation (float64)."""
+    from swarmtai.behaviours import BEHAVIOURS
+    from swarmtai.sim.layout import world_spec
+    from swarmtai.sim.states import vector_size
+
+    worlds = config.neat.population * config.run.trials
+    robots, steps = task.n_robots, config.sim.steps
+    total = worlds * (steps // config.sim.sample_every) * robots * 2 * (4 + 8)
+    measure = BEHAVIOURS[config.search.behaviour]
+    options = measure.options(config.search.behaviour_options)
+    sampling = measure.sampling(options)
+    if sampling is not None:
+        samples = sampling.samples(steps)
+        if sampling.bins:
+            total += worlds * samples * robots * 8 * 2
+        total += worlds * sampling.windows * vector_size(world_spec(task)) * 8 * 2
+    dimension = measure.dimension(options, config.sim, task)
+    if dimension is not None:
+        archive = config.neat.population * (
+            1 + config.search.archive_probability * config.run.generations
+        )
+        total += int((worlds + archive) * dimension * 8)
+    return total
 
 
 def check_resources(config: Any) -> None:
@@ -93,7 +127,14 @@ def check_resources(config: Any) -> None:
     nodes = task.n_inputs + task.n_outputs + 64  # networks grow; room for 64 hidden nodes
     genes = task.n_inputs * task.n_outputs + nodes
     worlds = config.neat.population * config.run.trials
-    check_batch(worlds, task.n_robots, config.sim.steps, nodes=nodes, inputs=task.n_inputs)
+    check_batch(
+        worlds,
+        task.n_robots,
+        config.sim.steps,
+        nodes=nodes,
+        inputs=task.n_inputs,
+        recorded=recorded_bytes(config, task),
+    )
     check_batch(config.run.post_trials, task.n_robots, 1, nodes=nodes, inputs=task.n_inputs)
     checkpoint = config.neat.population * genes * CHECKPOINT_BYTES_PER_GENE
     if checkpoint > MAX_CHECKPOINT_BYTES:
@@ -104,12 +145,23 @@ def check_resources(config: Any) -> None:
         )
 
 
-def estimate_seconds(config: Any) -> float:
-    """A rough time for the whole run on one core: every generation's evaluations and
-    post-evaluation trials, robot-steps x the task's ``seconds_per_robot_step``."""
+STARTUP_SECONDS = 8.0
+"""What a run spends before its first generation's simulation: Python's imports and Taichi's
+compiling of the step kernels on a CPU (6-9 s for tiny-sharing, whose generations take well
+under a second, on this project's 2-core development machine)."""
+
+
+def generation_seconds(config: Any) -> float:
+    """A rough time for one generation on one core: its evaluations and post-evaluation
+    trials, robot-steps x the task's ``seconds_per_robot_step``."""
     from swarmtai.tasks import get_task
 
     task = get_task(config.run.task, config.run.robots)
     worlds = config.neat.population * config.run.trials + config.run.post_trials
-    steps = config.run.generations * worlds * config.sim.steps * task.n_robots
-    return steps * task.seconds_per_robot_step
+    return worlds * config.sim.steps * task.n_robots * task.seconds_per_robot_step
+
+
+def estimate_seconds(config: Any) -> float:
+    """A rough time for the whole run on one core: :data:`STARTUP_SECONDS`, then every
+    generation's :func:`generation_seconds`."""
+    return STARTUP_SECONDS + config.run.generations * generation_seconds(config)

@@ -118,18 +118,27 @@ def plan(spec: RunSpec, config: Any) -> str:
     return state
 
 
+Board = dict[str, tuple[int, int, float | None, tuple[float, int]]]
+
+
 class ProgressBoard:
     """Collects the runs' generations while a sweep runs (a Ray actor in the sweep; a plain
-    object in tests): run name -> (first generation computed here, latest, best so far)."""
+    object in tests): run name -> (first generation computed here, latest, best so far, and
+    the (seconds, count) of the generations after the first, as the run timed them)."""
 
     def __init__(self) -> None:
-        self.runs: dict[str, tuple[int, int, float | None]] = {}
+        self.runs: Board = {}
 
-    def report(self, name: str, generation: int, best_so_far: float | None) -> None:
-        first = self.runs.get(name, (generation, 0, None))[0]
-        self.runs[name] = (first, generation, best_so_far)
+    def report(
+        self, name: str, generation: int, best_so_far: float | None, seconds: float = 0.0
+    ) -> None:
+        if name not in self.runs:
+            self.runs[name] = (generation, generation, best_so_far, (0.0, 0))
+            return
+        first, _, _, (total, count) = self.runs[name]
+        self.runs[name] = (first, generation, best_so_far, (total + seconds, count + 1))
 
-    def snapshot(self) -> dict[str, tuple[int, int, float | None]]:
+    def snapshot(self) -> Board:
         return dict(self.runs)
 
 
@@ -147,7 +156,7 @@ class BoardObserver:
     def generation(self, data: Any) -> None:
         r = data.record
         report = getattr(self.board.report, "remote", self.board.report)
-        report(self.name, int(r["generation"]), r["best_so_far"])
+        report(self.name, int(r["generation"]), r["best_so_far"], float(r["seconds"]["total"]))
 
     def finish(self, summary: Any) -> None:
         pass
@@ -257,7 +266,7 @@ def sweep(
             progress = SweepProgress.start(
                 [(x.run_dir.name, g) for x, g in zip(specs, budgets, strict=True)],
                 time.monotonic(),
-                seconds_per_generation=stored_seconds_per_generation(specs),
+                seconds_per_generation=prior_seconds_per_generation(specs, configs, states),
                 slots=max(1, min(slots, sum(state != "done" for state in states))),
             )
             rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
@@ -411,6 +420,22 @@ def kept_summary(specs: Sequence[RunSpec], budgets: Sequence[int]) -> str:
     return ", ".join(parts)
 
 
+def prior_seconds_per_generation(
+    specs: Sequence[RunSpec], configs: Sequence[Any], states: Sequence[str]
+) -> float | None:
+    """What a sweep's ETA starts from: the stored time of a generation, or, with nothing
+    stored, the estimate of the runs left (:func:`swarmtai.resources.generation_seconds`,
+    averaged over them); None when nothing is left."""
+    from swarmtai.resources import generation_seconds
+
+    stored = stored_seconds_per_generation(specs)
+    if stored is not None:
+        return stored
+    left = [generation_seconds(c) for c, state in zip(configs, states, strict=True)]
+    left = [e for e, state in zip(left, states, strict=True) if state != "done"]
+    return sum(left) / len(left) if left else None
+
+
 def stored_seconds_per_generation(specs: Sequence[RunSpec]) -> float | None:
     """The mean time of the generations already stored in the runs (generation 0, which holds
     the kernels' compilation, left out): what a restarted sweep's first ETA is computed from."""
@@ -440,8 +465,8 @@ def _wait(
     last = time.monotonic()
     while pending:
         ready, pending = ray.wait(pending, num_returns=1, timeout=min(every, 5.0))
-        for name, (first, generation, best) in ray.get(board.snapshot.remote()).items():
-            progress.report(name, generation, best, first)
+        for name, (first, generation, best, timed) in ray.get(board.snapshot.remote()).items():
+            progress.report(name, generation, best, first, timed)
         ended = False  # a run that computed something ended: worth a line
         for future in ready:
             row = ray.get(future)

@@ -8,6 +8,7 @@ every number must be finite and at most :data:`MAX_MAGNITUDE` in size; each data
 from __future__ import annotations
 
 import dataclasses
+import difflib
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
@@ -28,7 +29,12 @@ def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> 
     converted: dict[str, Any] = {}
     for key, value in values.items():
         if key not in known:
-            raise SwarmtaiError(f"unknown key {section}.{key}")
+            close = difflib.get_close_matches(str(key), sorted(known), n=3)
+            if close:
+                hint = f"did you mean {' or '.join(f'{section}.{c}' for c in close)}?"
+            else:
+                hint = f"the keys of [{section}]: {', '.join(sorted(known)) or 'none'}"
+            raise SwarmtaiError(f"unknown key {section}.{key} ({hint})")
         default = getattr(defaults, key)
         expected = type(default)
         number = isinstance(value, (int, float)) and not isinstance(value, bool)

@@ -17,10 +17,10 @@ def test_progress_line_counts_runs_and_projects_the_rest() -> None:
     assert p.line(100.0) == "sweep 0m00s: 0 done, 0 running, 4 left | ETA -"
     p.finish("b-s1", 9, 0.5)  # complete before the sweep began: it computed nothing here
     p.report("a-s0", 3, 0.25)  # first report: generations 3.. are this sweep's
-    p.report("a-s0", 4, 0.3)
+    p.report("a-s0", 4, 0.3, timed=(20.0, 1))  # generation 4 took 20 s (3 held the compiling)
     p.report("a-s1", 0, None)
     p.report("a-s0", 2, 0.1)  # a late, older report changes nothing
-    # computed: a-s0 gens 3-4 (2), a-s1 gen 0 (1) = 3 in 60 s; left: 5 + 9 + 10 = 24 -> 480 s
+    # 20 s a generation, whatever the clock says; left: 5 + 9 + 10 = 24, one at a time -> 480 s
     assert p.line(160.0) == (
         "sweep 1m00s: 1 done, 2 running, 1 left | a-s0 gen 4/9 best 0.3000 | "
         "a-s1 gen 0/9 best - | ETA 8m00s"
@@ -43,12 +43,29 @@ def test_a_restarted_sweep_starts_its_eta_from_the_stored_times() -> None:
     p.report("a-s0", 5, 0.2, first=6)  # nothing computed yet by this sweep
     # left: 4 + 10 = 14 generations, 2 at a time, 3 s each -> 21 s, whatever the clock says
     assert p.eta(100.0) == 14 * 3.0 / 2
-    # after WARMUP (5) generations per slot this sweep's own rate takes over
-    p.report("a-s0", 9, 0.3)  # gens 6-9: 4
-    p.report("a-s1", 5, 0.1, first=0)  # gens 0-5: 6 -> 10 computed in 50 s, 4 left
-    assert p.eta(50.0) == 4 * 50.0 / 10
+    p.report("a-s0", 9, 0.3, timed=(40.0, 3))  # done: 3 timed generations, 40 s
+    p.report("a-s1", 5, 0.1, first=0, timed=(50.0, 5))
+    # 8 timed, fewer than WARMUP (5) per slot: still the stored 3 s; one run left, alone
+    assert p.eta(1000.0) == 4 * 3.0 / 1
+    p.report("a-s1", 7, 0.1, timed=(70.0, 7))
+    # 10 timed generations, 110 s, averaged with the stored 3 s counted as 10 generations
+    assert p.eta(1000.0) == 2 * (110.0 + 30.0) / 20
 
 
-def test_without_stored_times_the_eta_waits_for_a_generation() -> None:
+def test_without_stored_times_the_eta_waits_for_a_timed_generation() -> None:
     p = SweepProgress.start([("a-s0", 10)], 0.0, slots=2)
     assert p.eta(30.0) is None
+    p.report("a-s0", 0, 0.1)  # generation 0 holds the compiling: not timed
+    assert p.eta(30.0) is None
+    p.report("a-s0", 1, 0.1, timed=(4.0, 1))
+    assert p.eta(30.0) == 8 * 4.0  # one run: one slot busy
+
+
+def test_the_board_leaves_each_runs_first_generation_untimed() -> None:
+    from swarmtai.sweep import ProgressBoard
+
+    board = ProgressBoard()
+    board.report("a-s0", 6, 0.2, 30.0)  # the first generation of this sweep: compiling
+    board.report("a-s0", 7, 0.3, 4.0)
+    board.report("a-s0", 8, 0.3, 5.0)
+    assert board.snapshot() == {"a-s0": (6, 8, 0.3, (9.0, 2))}

@@ -224,15 +224,21 @@ def load_population(path: str | os.PathLike[str]) -> list[Genome]:
     obj = _parse_json(text, path)
     if not isinstance(obj, dict) or obj.get("format") != POPULATION_FORMAT:
         raise GenomeError(f"{path}: not a {POPULATION_FORMAT} file")
-    genomes = obj.get("genomes")
+    return genomes_from_list(obj.get("genomes"), str(path))
+
+
+def genomes_from_list(genomes: Any, where: str) -> list[Genome]:
+    """Parse a non-empty list of genome dictionaries of one shape (the same inputs and
+    outputs), as a population file or a checkpoint holds them; any problem is a GenomeError
+    that names ``where``."""
     if not isinstance(genomes, list) or not genomes:
-        raise GenomeError(f"{path}: 'genomes' must be a non-empty list")
+        raise GenomeError(f"{where}: 'genomes' must be a non-empty list")
     out = []
     for i, g in enumerate(genomes):
         try:
             out.append(genome_from_dict(g))
         except GenomeError as exc:
-            raise GenomeError(f"{path}: genome {i}: {exc}") from exc
+            raise GenomeError(f"{where}: genome {i}: {exc}") from exc
     if len({(g.n_inputs, g.n_outputs) for g in out}) != 1:
-        raise GenomeError(f"{path}: the genomes have different inputs or outputs")
+        raise GenomeError(f"{where}: the genomes have different inputs or outputs")
     return out

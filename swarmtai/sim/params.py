@@ -25,12 +25,12 @@ def param(
     default: Any,
     bound: str = "",
     *,
-    top: int | None = None,
+    top: float | None = None,
     kernel: bool = False,
     choices: tuple[str, ...] = (),
 ) -> Any:
     """A SimParams field and what is declared of it, once: ``bound`` ("positive",
-    "non-negative" or none), an upper bound ``top`` (integers; floats need only be finite),
+    "non-negative" or none), an upper bound ``top`` (every integer; floats, only where one matters),
     ``kernel`` (the kernel reads it from its float64 parameter vector, KERNEL_PARAMS) and the
     allowed strings ``choices`` (their index is the kernel's code)."""
     meta = {"bound": bound, "top": top, "kernel": kernel, "choices": choices}
@@ -41,8 +41,9 @@ def param(
 class SimParams:
     """Robot, sensor, arena and energy parameters; defaults are the paper's (docs/model.md)."""
 
-    arena_half: float = param(1.5, "positive", kernel=True)
-    """Inner wall faces at +-arena_half metres (3 m x 3 m arena, §3.1)."""
+    arena_half: float = param(1.5, "positive", top=1000.0, kernel=True)
+    """Inner wall faces at +-arena_half metres (3 m x 3 m arena, §3.1). At most 1000: the
+    kernel's float32 positions keep 0.1 mm there, beyond it a slow robot's step is lost."""
     robot_radius: float = param(0.04, "positive", kernel=True)
     """8 cm diameter robots (§3.1)."""
     wheel_base: float = param(0.053, "positive", kernel=True)

@@ -13,6 +13,7 @@ explicitly.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -46,13 +47,22 @@ GRID_FROM = 16
 """Swarms of at least this many robots use the neighbour grid; smaller ones one cell."""
 
 
+CELLS_PER_ROBOT = 8
+"""The grid never has more cells than this many per robot: every step clears each cell, so a
+huge arena (``sim.arena_half = 1000``) would otherwise spend its time, and a world's memory
+(tens of millions of cells), on empty cells. Fewer, wider cells give the same results, only
+more pairs to test (the paper's 3 m arena stays at 9 x 9 for 16 robots and more)."""
+
+
 def grid_size(p: SimParams, robots: int) -> int:
     """Cells per side of the neighbour grid: as many as fit with cells at least as wide as the
-    farthest robot-robot interaction (2 r + robot range, or the count range)."""
+    farthest robot-robot interaction (2 r + robot range, or the count range), and at most
+    :data:`CELLS_PER_ROBOT` cells per robot."""
     if robots < GRID_FROM:
         return 1
     reach = max(2 * p.robot_radius + max(p.robot_range, p.obstacle_range), p.count_range)
-    return max(1, int(np.floor(2 * p.arena_half / reach)))
+    fits = int(np.floor(2 * p.arena_half / reach))
+    return max(1, min(fits, math.isqrt(CELLS_PER_ROBOT * robots)))
 
 
 class _Buffers:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -39,6 +40,10 @@ def test_grid_size() -> None:
     p = SimParams()
     assert grid_size(p, 7) == 1
     assert grid_size(p, 20) == 9  # cells of 3 m / 9 = 0.333 m >= 2 * 0.04 + 0.25
+    assert grid_size(p, 16) == 9  # 81 cells <= 8 x 16
+    huge = dataclasses.replace(p, arena_half=1000.0)
+    assert grid_size(huge, 20) == 12  # 2000 m / 0.33 m would be 6060; isqrt(8 x 20) = 12
+    assert grid_size(huge, 100) == 28  # isqrt(800)
 
 
 @pytest.mark.parametrize(
