@@ -285,6 +285,14 @@ def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
     observers = make_observers(config, run_dir, progress=not quiet)
     try:
         summary = evolve_run(run, arch=arch, observers=observers)
+    except OSError as exc:  # a full disk, a quota, a folder made read-only under the run
+        stopped = read_checkpoint(run_dir)
+        kept = plural(0 if stopped is None else stopped.next_generation, "finished generation")
+        where = exc.filename or run_dir
+        raise SwarmtaiError(
+            f"{exc.strerror or exc} (writing {where}); {run_dir} keeps {kept}: make room, "
+            f"then continue with: swarmtai evolve --resume {run_dir}"
+        ) from exc
     except KeyboardInterrupt:
         stopped = read_checkpoint(run_dir)
         if stopped is None:

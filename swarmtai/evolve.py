@@ -98,6 +98,11 @@ class Observer(Protocol):
     def finish(self, summary: Summary) -> None:
         """Called once when the last generation is done."""
 
+    def close(self) -> None:
+        """Called once when the loop ends, finished or stopped by an error or an interrupt:
+        release what it holds (the recording's file), so that a resume in the same process
+        is not written over by a stream left open."""
+
 
 @dataclass(frozen=True)
 class Summary:
@@ -232,7 +237,17 @@ def evolve(
 
 def evolve_run(run: OpenRun, *, arch: str = "cpu", observers: Sequence[Observer] = ()) -> Summary:
     """Run an open run (one this process holds, validated) from its checkpoint, or from the
-    start, to its last generation (module docstring)."""
+    start, to its last generation (module docstring); every observer is closed at the end,
+    however the loop ends."""
+    try:
+        return _generations(run, arch=arch, observers=observers)
+    finally:
+        for obs in observers:
+            obs.close()
+
+
+def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> Summary:
+    """:func:`evolve_run`'s loop, the observers left open."""
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
     config, run_dir, checkpoint = run.config, run.run_dir, run.checkpoint

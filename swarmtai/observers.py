@@ -53,6 +53,7 @@ class RerunObserver:
         self.rr = rr
         self.path = run_dir / RECORDING
         self.rec = rr.RecordingStream("swarmtai", recording_id=f"run-{run_dir.resolve().name}")
+        self.started = False
         self.blueprint = rrb.Blueprint(
             rrb.Horizontal(
                 rrb.Vertical(
@@ -72,6 +73,7 @@ class RerunObserver:
         (trajectories included, re-simulated by the loop)."""
         rr, rec = self.rr, self.rec
         rec.save(str(self.path), default_blueprint=self.blueprint)
+        self.started = True
         rec.log("fitness/best", rr.SeriesLines(names="best (population)"), static=True)
         rec.log("fitness/mean", rr.SeriesLines(names="mean (population)"), static=True)
         rec.log("fitness/post", rr.SeriesLines(names="post-evaluated best"), static=True)
@@ -140,8 +142,15 @@ class RerunObserver:
             )
 
     def finish(self, summary: Summary) -> None:
-        self.rec.flush()
-        self.rec.disconnect()
+        pass
+
+    def close(self) -> None:
+        """Flush what was logged into run.rrd and close it (a stopped run's recording keeps
+        its generations; a resume rebuilds it from the run's files)."""
+        if self.started:
+            self.rec.flush()
+            self.rec.disconnect()
+            self.started = False
 
 
 class ProgressObserver:
@@ -196,6 +205,9 @@ class ProgressObserver:
         if self.tty:
             self.stream.write("\n")
         self.stream.flush()
+
+    def close(self) -> None:
+        pass
 
     def _line(self, text: str, end: str | None = None) -> None:
         if self.tty and end is None:

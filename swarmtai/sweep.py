@@ -161,6 +161,9 @@ class BoardObserver:
     def finish(self, summary: Any) -> None:
         pass
 
+    def close(self) -> None:
+        pass
+
 
 def run_one(
     config_data: dict[str, Any], run_dir: str, state: str, arch: str, board: Any = None

@@ -114,6 +114,9 @@ class StopAt:
     def finish(self, summary: object) -> None:
         pass
 
+    def close(self) -> None:
+        pass
+
 
 def test_an_interrupted_adaptive_run_resumes_with_its_rho(tmp_path: Path, taichi_cpu: str) -> None:
     """The adaptive schedule's state travels in the checkpoint: a run stopped after generation 2

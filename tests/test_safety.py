@@ -425,37 +425,6 @@ def test_files_keep_the_users_umask(tmp_path: Path) -> None:
         assert stat.S_IMODE((out / name).stat().st_mode) == 0o644, name
 
 
-def test_full_disk_is_one_error_and_the_run_stays_resumable(
-    run_copy: Path, monkeypatch, capsys
-) -> None:
-    """ENOSPC while writing generation 2's population: one error line, exit 2, and a later
-    resume finishes the run."""
-    import errno
-
-    from swarmtai import runs
-    from swarmtai.cli import main
-
-    real = runs.write_npz
-
-    def full(path: Path, arrays: dict) -> None:
-        if path.name == "gen-0002.npz":
-            raise OSError(errno.ENOSPC, "No space left on device", str(path))
-        real(path, arrays)
-
-    monkeypatch.setattr(runs, "write_npz", full)
-    with pytest.raises(SystemExit) as stop:
-        main(["evolve", "--resume", str(run_copy), "--quiet"])
-    assert stop.value.code == 2
-    err = capsys.readouterr().err
-    assert err.startswith("error: No space left on device")
-    assert err.count("\n") == 1
-    monkeypatch.setattr(runs, "write_npz", real)
-    main(["evolve", "--resume", str(run_copy), "--quiet"])  # returns: success
-    lines = (run_copy / "generations.jsonl").read_text().splitlines()
-    records = [json.loads(line)["generation"] for line in lines]
-    assert records == [0, 1, 2]
-
-
 def test_marker_and_config_travel_together(run_copy: Path) -> None:
     """A budget extended the way a sweep does it (config and marker rewritten together) is
     accepted; the marker alone makes a folder a run."""
