@@ -16,13 +16,20 @@
 - behaviour measures: :data:`BEHAVIOURS` (the registry: each measure's options, values and
   distance), :class:`SparseCounts` (a state count's values; ``Run.behaviour_values`` and
   ``Run.archive_behaviours`` read them from a run);
-- :func:`projection`, the fixed projection the rerun recording draws long behaviours with.
+- :func:`projection`, the fixed projection the rerun recording draws long behaviours with;
+- doing, not only reading: :func:`evaluate` (one genome on a task, as ``swarmtai evaluate``:
+  a :class:`GenomeEvaluation`) and :func:`evolve` (a run of a preset, as ``swarmtai evolve``,
+  read back as a :class:`Run`).
 
 Importing it starts nothing (no Taichi, no rerun): the simulator is initialised only when a
 simulation runs. The names here are kept stable; modules not named here may change.
 """
 
 from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, Literal
 
 from swarmtai.analysis import plots
 from swarmtai.analysis.collection import RunSet, load_runs, load_tasks, method_label
@@ -32,6 +39,7 @@ from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import best_so_far, compare_methods, highest_fitness, mann_whitney
 from swarmtai.analysis.report import markdown_table, task_tables
 from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
+from swarmtai.assessment import GenomeEvaluation
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.values import SparseCounts
 from swarmtai.neat.genome import Genome
@@ -45,6 +53,7 @@ __all__ = [
     "TASKS",
     "BehaviourMap",
     "Genome",
+    "GenomeEvaluation",
     "Run",
     "RunSet",
     "SparseCounts",
@@ -53,6 +62,8 @@ __all__ = [
     "best_so_far",
     "compare_methods",
     "complexity_table",
+    "evaluate",
+    "evolve",
     "exploration_histogram",
     "get_task",
     "highest_fitness",
@@ -71,3 +82,112 @@ __all__ = [
     "task_tables",
     "train_map",
 ]
+
+
+def evaluate(
+    genome: Genome | str | Path,
+    task: str,
+    *,
+    trials: int = 10,
+    seed: int = 0,
+    start: Any = None,
+    sim: Mapping[str, Any] | None = None,
+    robots: int | None = None,
+    measures: Literal["task", "all"] = "task",
+    arch: str = "cpu",
+) -> GenomeEvaluation:
+    """Evaluate one genome on ``task`` (``"sharing"``, ``"aggregation"``), as ``swarmtai
+    evaluate`` does: ``trials`` trials from seeded placements (``seed``) or all from ``start``
+    ((robots, 3) x, y, theta); ``sim`` model values by name (``{"charge_distance": 0.02}``);
+    ``measures="all"`` adds every behaviour measure registered for the task. ``genome`` is a
+    :class:`Genome` or a genome file. Returns the fitness, the trials, the behaviours and the
+    simulation's records (:class:`GenomeEvaluation`; ``.to_dict()`` is ``--json``'s object).
+    """
+    from swarmtai.assessment import evaluate_genome, sim_params
+
+    if not isinstance(genome, Genome):
+        genome = load_genome(genome)
+    overrides = [f"sim.{key}={_toml(value)}" for key, value in (sim or {}).items()]
+    return evaluate_genome(
+        genome,
+        task,
+        trials=trials,
+        seed=seed,
+        start=start,
+        params=sim_params(overrides),
+        robots=robots,
+        measures=measures,
+        arch=arch,
+    )
+
+
+def evolve(
+    preset: str,
+    out: str | Path,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    trials: int | None = None,
+    overrides: Sequence[str] = (),
+    overwrite: bool = False,
+    resume: bool = False,
+    progress: bool = False,
+    arch: str = "cpu",
+) -> Run:
+    """Run a preset into the run directory ``out``, as ``swarmtai evolve --preset`` does
+    (``overrides``: ``"section.key=value"`` strings, as ``--set``), and read it back as a
+    :class:`Run`. ``resume=True`` continues the run in ``out`` instead (with its stored
+    configuration: the other arguments must be left out); ``progress=True`` prints the
+    progress lines on stderr. Bad input is a :class:`~swarmtai.errors.SwarmtaiError`, raised
+    before anything is written; the recording (run.rrd) is written as the preset asks.
+    """
+    from swarmtai.config import build_config
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.evolve import evolve_run
+    from swarmtai.observers import make_observers
+    from swarmtai.resources import check_resources
+    from swarmtai.runs import new_run, resumed_run
+    from swarmtai.sim import backend
+
+    out = Path(out)
+    if resume:
+        given: dict[str, object] = {
+            "seed": seed,
+            "generations": generations,
+            "population": population,
+            "trials": trials,
+            "overrides": overrides or None,
+            "overwrite": overwrite or None,
+        }
+        extra = [name for name, value in given.items() if value is not None]
+        if extra:
+            raise SwarmtaiError(f"a resume uses the run's stored configuration; drop {extra[0]}")
+        with resumed_run(out) as run:
+            if not run.complete:
+                evolve_run(
+                    run, arch=arch, observers=make_observers(run.config, out, progress=progress)
+                )
+        return load_run(out)
+    shortcuts = {
+        "run.seed": seed,
+        "run.generations": generations,
+        "neat.population": population,
+        "run.trials": trials,
+    }
+    config = build_config(preset, overrides, shortcuts)
+    check_resources(config)
+    with new_run(
+        out, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
+    ) as run:
+        evolve_run(run, arch=arch, observers=make_observers(config, out, progress=progress))
+    return load_run(out)
+
+
+def _toml(value: Any) -> str:
+    """A Python value as the TOML an override is read as."""
+    import json
+
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return json.dumps(value)  # numbers and strings are written the same way in TOML

@@ -87,6 +87,13 @@ def cli() -> None:
     metavar="sim.KEY=VALUE",
     help="Evaluate under another model value, e.g. sim.charge_distance=0.02 (repeatable).",
 )
+@click.option(
+    "--all-behaviours",
+    "all_behaviours",
+    is_flag=True,
+    help="Report every behaviour measure registered for the task (the generic state count "
+    "and average state too, with their default options), not only the task's own.",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @ARCH
 def evaluate(
@@ -99,76 +106,46 @@ def evaluate(
     steps: int | None,
     robots: int | None,
     overrides: tuple[str, ...],
+    all_behaviours: bool,
     as_json: bool,
     arch: str,
 ) -> None:
     """Simulate one genome on a task and report its fitness and behaviours."""
-    from swarmtai.evaluation import evaluate as run_evaluation
+    from swarmtai.assessment import evaluate_genome, sim_params
     from swarmtai.neat.genome_json import load_genome
-    from swarmtai.resources import check_batch
-    from swarmtai.sim.taichi_sim import TaichiSimulator
-    from swarmtai.tasks import check_genome, get_task
-    from swarmtai.tasks.placement import load_poses, random_poses
+    from swarmtai.tasks import get_task
+    from swarmtai.tasks.placement import load_poses
 
     task = get_task(task_name, robots)
     genome = load_genome(genome_path)
-    check_genome(task, genome, genome_path)
     if trace_path is not None:
         _check_output_file(trace_path, "--trace")
-    params = _sim_params(overrides, steps)
-    check_batch(
-        trials,
-        task.n_robots,
-        params.steps,
-        nodes=len(genome.nodes),
-        inputs=task.n_inputs,
+    params = sim_params(overrides, steps)
+    start = None if poses_path is None else load_poses(poses_path, task.n_robots, params)
+    done = evaluate_genome(
+        genome,
+        task_name,
+        trials=trials,
+        seed=seed,
+        start=start,
+        params=params,
+        robots=robots,
+        measures="all" if all_behaviours else "task",
         trace=trace_path is not None,
+        arch=arch,
+        where=genome_path,
     )
-    if poses_path is not None:
-        start = load_poses(poses_path, task.n_robots, params)
-        poses = np.repeat(start[None], trials, axis=0)
-    else:
-        rng = np.random.default_rng(seed)
-        poses = random_poses(trials, task.n_robots, params, rng, energy=task.energy)
-    simulator = TaichiSimulator(task, params, arch=arch)
-    ev = run_evaluation(task, simulator, [genome], poses, trace=trace_path is not None)
-    report: dict[str, Any] = {
-        "task": task.name,
-        "robots": task.n_robots,
-        "fitness": float(ev.fitness[0]),
-        "trial_fitness": [float(f) for f in ev.trial_fitness[0]],
-        "behaviour": {name: [float(v) for v in b[0]] for name, b in ev.behaviours.items()},
-        "complexity": genome.complexity,
-    }
-    if task.energy:
-        report["survivors"] = [int(s) for s in ev.result.survivors[0]]
     if trace_path is not None:
-        _write_trace(trace_path, ev.result.trace)
+        assert done.result is not None
+        _write_trace(trace_path, done.result.trace)
     if as_json:
         try:
-            click.echo(json.dumps(report, allow_nan=False))
+            click.echo(json.dumps(done.to_dict(), allow_nan=False))
         except ValueError:
             raise SwarmtaiError("the evaluation produced a non-finite number") from None
         return
-    click.echo(f"{task.name}: fitness {report['fitness']:.6f} over {plural(trials, 'trial')}")
-    click.echo("trial fitness: " + " ".join(f"{f:.4f}" for f in report["trial_fitness"]))
-    if task.energy:
-        click.echo("survivors: " + " ".join(str(s) for s in report["survivors"]))
-    for name, values in report["behaviour"].items():
-        shown = " ".join(f"{v:.3f}" for v in values[:6]) + (" ..." if len(values) > 6 else "")
-        click.echo(f"b_{name} ({len(values)}): {shown}")
-    click.echo(f"complexity: {genome.complexity}")
-
-
-def _sim_params(overrides: tuple[str, ...], steps: int | None) -> Any:
-    """The model values of ``evaluate``: the defaults with ``--set sim.KEY=VALUE`` and
-    ``--steps`` applied, checked as ``evolve --set`` checks them."""
-    from swarmtai.config import apply_overrides
-    from swarmtai.sim.params import SimParams
-    from swarmtai.typed import section_from_dict
-
-    data = apply_overrides({}, overrides, {"sim.steps": steps}, sections=("sim",))
-    return section_from_dict(SimParams, data.get("sim", {}), "sim")
+    for line in done.lines():
+        click.echo(line)
 
 
 def _check_output_file(path: Path, option: str) -> None:

@@ -244,3 +244,6 @@ def test_notebooks_execute(
     if name != "archive":
         assert "p-value" in text  # the Mann-Whitney table was printed
         assert "| method | run | seed | generations |" in text  # every run listed, none dropped
+    else:  # the best genome evaluated again under every measure (api.evaluate)
+        assert "b_state-count (" in text
+        assert "b_average-state (" in text
