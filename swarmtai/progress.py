@@ -49,6 +49,9 @@ class SweepProgress:
     timed WARMUP generations per slot, and weighs it in after."""
     slots: int = 1
     """How many runs compute at once."""
+    startup: float = 0.0
+    """What a run spends before its first generation (imports, the kernels' compilation),
+    added for every run not started yet."""
 
     WARMUP = 5
 
@@ -60,9 +63,12 @@ class SweepProgress:
         *,
         seconds_per_generation: float | None = None,
         slots: int = 1,
+        startup: float = 0.0,
     ) -> SweepProgress:
         runs = {n: RunProgress(n, g) for n, g in names_and_budgets}
-        return cls(runs, now, seconds_per_generation=seconds_per_generation, slots=slots)
+        return cls(
+            runs, now, seconds_per_generation=seconds_per_generation, slots=slots, startup=startup
+        )
 
     def report(
         self,
@@ -101,7 +107,8 @@ class SweepProgress:
         in this sweep left out: Ray's start and the kernels' compilation would weigh on it as
         they did on a rate taken from the clock) from WARMUP of them per slot on, averaged
         with the stored (or estimated) one, which counts as WARMUP x slots generations; before
-        that the stored or estimated one; None when there is none of them."""
+        that the stored or estimated one; None when there is none of them. Every run not
+        started yet adds its ``startup``."""
         left = sum(r.generations - 1 - r.generation for r in self.runs.values())
         if left <= 0:
             return 0.0
@@ -117,7 +124,11 @@ class SweepProgress:
         else:
             return None
         unfinished = sum(r.generation < r.generations - 1 for r in self.runs.values())
-        return left * each / max(1, min(self.slots, unfinished))
+        waiting = sum(
+            r.first is None and n not in self.done and r.generation < r.generations - 1
+            for n, r in self.runs.items()
+        )
+        return (left * each + waiting * self.startup) / max(1, min(self.slots, unfinished))
 
     def line(self, now: float) -> str:
         """``sweep 12m30s: 3 done, 2 running, 13 left | sharing-fit-s3 gen 45/199 best 0.2130 |

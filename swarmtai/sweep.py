@@ -9,9 +9,11 @@ runs locally by default, or on a cluster when an address is given. Ray is an opt
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
+import sys
 import tempfile
 import time
 from collections.abc import Sequence
@@ -21,6 +23,7 @@ from typing import Any, TextIO
 
 from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.progress import SweepProgress, duration
+from swarmtai.resources import STARTUP_SECONDS
 from swarmtai.text import plural
 
 
@@ -156,7 +159,9 @@ class BoardObserver:
     def generation(self, data: Any) -> None:
         r = data.record
         report = getattr(self.board.report, "remote", self.board.report)
-        report(self.name, int(r["generation"]), r["best_so_far"], float(r["seconds"]["total"]))
+        # the generation's phases so far: its files, written after the observers, are left out
+        seconds = sum(float(v) for k, v in r["seconds"].items() if k != "total")
+        report(self.name, int(r["generation"]), r["best_so_far"], seconds)
 
     def finish(self, summary: Any) -> None:
         pass
@@ -169,7 +174,10 @@ def run_one(
     config_data: dict[str, Any], run_dir: str, state: str, arch: str, board: Any = None
 ) -> dict[str, Any]:
     """Run, resume or skip one run (inside a Ray worker); return its summary row. Each finished
-    generation is reported to ``board`` (the sweep's progress), when given."""
+    generation is reported to ``board`` (the sweep's progress), when given. ``state`` is the
+    sweep's plan; the run's folder is read again first, so that when Ray retries the task (its
+    worker or node was lost) the run resumes from the last checkpoint its first attempt wrote
+    instead of starting again."""
     from swarmtai.config import Config
     from swarmtai.evolve import evolve_run, write_config
     from swarmtai.observers import make_observers
@@ -178,6 +186,9 @@ def run_one(
     config = Config.from_dict(config_data)
     path = Path(run_dir)
     started = time.perf_counter()
+    planned = state
+    if state != "done":  # Ray retries a run whose node was lost: it goes on from the disk
+        state = status(path, config.run.generations)
 
     def go(run: OpenRun) -> None:
         observers = make_observers(config, path, progress=False)
@@ -197,7 +208,11 @@ def run_one(
         "preset": config.preset,
         "seed": config.run.seed,
         "run_dir": str(path),
-        "status": {"done": "skipped (complete)", "resume": "resumed", "new": "ran"}[state],
+        "status": (
+            {"done": "skipped (complete)", "resume": "resumed", "new": "ran"}[state]
+            if state == planned or planned == "done"
+            else "resumed (retried after a lost worker)"
+        ),
         "generations": len(records),
         "best_so_far": records[-1]["best_so_far"] if records else None,
         "seconds": time.perf_counter() - started,
@@ -252,7 +267,9 @@ def sweep(
         progress_stream.write(resuming_line(specs, budgets) + "\n")
         progress_stream.flush()
     neutral = tempfile.mkdtemp(prefix="swarmtai-ray-")
-    with StopSignals() as signals:
+    # Ray's driver prints its notes (a task retried after a lost node, ...) on sys.stdout: they
+    # go to stderr with the progress, so that stdout holds only the sweep's table or JSON
+    with StopSignals() as signals, contextlib.redirect_stdout(sys.stderr):
         try:
             _start_ray(ray, resources, env, neutral)
             signals.install()  # again: ray.init puts its own crash handler on SIGTERM
@@ -260,7 +277,7 @@ def sweep(
             task = ray.remote(
                 num_cpus=resources.cpus_per_run, num_gpus=resources.gpus_per_run, max_retries=2
             )(run_one)
-            board = ray.remote(num_cpus=0)(ProgressBoard).remote()
+            board = _board(ray)
             futures = {
                 task.remote(c.to_dict(), str(x.run_dir.resolve()), state, resources.arch, board): x
                 for x, c, state in zip(specs, configs, states, strict=True)
@@ -270,6 +287,7 @@ def sweep(
                 [(x.run_dir.name, g) for x, g in zip(specs, budgets, strict=True)],
                 time.monotonic(),
                 seconds_per_generation=prior_seconds_per_generation(specs, configs, states),
+                startup=STARTUP_SECONDS,  # each run's imports and compiling, for the ETA
                 slots=max(1, min(slots, sum(state != "done" for state in states))),
             )
             rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
@@ -454,6 +472,17 @@ def stored_seconds_per_generation(specs: Sequence[RunSpec]) -> float | None:
     return sum(seconds) / len(seconds) if seconds else None
 
 
+def _board(ray: Any) -> Any:
+    """The progress board, an actor on the driver's own node (a node the sweep can lose must not
+    hold it: the runs of a lost node are retried elsewhere, and the board must outlive them),
+    restarted empty should it fail anyway."""
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    here = NodeAffinitySchedulingStrategy(ray.get_runtime_context().get_node_id(), soft=True)
+    actor = ray.remote(num_cpus=0, max_restarts=-1, scheduling_strategy=here)(ProgressBoard)
+    return actor.remote()
+
+
 def _wait(
     ray: Any,
     futures: dict[Any, RunSpec],
@@ -468,7 +497,11 @@ def _wait(
     last = time.monotonic()
     while pending:
         ready, pending = ray.wait(pending, num_returns=1, timeout=min(every, 5.0))
-        for name, (first, generation, best, timed) in ray.get(board.snapshot.remote()).items():
+        try:
+            snapshot = ray.get(board.snapshot.remote(), timeout=30)
+        except (ray.exceptions.RayActorError, ray.exceptions.GetTimeoutError):
+            snapshot = {}  # the board is restarting: the runs' rows still come; progress waits
+        for name, (first, generation, best, timed) in snapshot.items():
             progress.report(name, generation, best, first, timed)
         ended = False  # a run that computed something ended: worth a line
         for future in ready:

@@ -69,3 +69,11 @@ def test_the_board_leaves_each_runs_first_generation_untimed() -> None:
     board.report("a-s0", 7, 0.3, 4.0)
     board.report("a-s0", 8, 0.3, 5.0)
     assert board.snapshot() == {"a-s0": (6, 8, 0.3, (9.0, 2))}
+
+
+def test_runs_not_started_add_their_start_up() -> None:
+    p = SweepProgress.start([("a-s0", 10), ("a-s1", 10)], 0.0, seconds_per_generation=2.0,
+                            slots=1, startup=8.0)  # fmt: skip
+    assert p.eta(0.0) == 20 * 2.0 + 2 * 8.0
+    p.report("a-s0", 0, 0.1)  # a-s0 has started: only a-s1's start-up is left
+    assert p.eta(0.0) == 19 * 2.0 + 8.0
