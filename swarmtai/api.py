@@ -142,11 +142,10 @@ def evolve(
     progress lines on stderr. Bad input is a :class:`~swarmtai.errors.SwarmtaiError`, raised
     before anything is written; the recording (run.rrd) is written as the preset asks.
     """
-    from swarmtai.config import build_config
+    from swarmtai.config import run_config
     from swarmtai.errors import SwarmtaiError
     from swarmtai.evolve import evolve_run
     from swarmtai.observers import make_observers
-    from swarmtai.resources import check_resources
     from swarmtai.runs import new_run, resumed_run
     from swarmtai.sim import backend
 
@@ -169,14 +168,14 @@ def evolve(
                     run, arch=arch, observers=make_observers(run.config, out, progress=progress)
                 )
         return load_run(out)
-    shortcuts = {
-        "run.seed": seed,
-        "run.generations": generations,
-        "neat.population": population,
-        "run.trials": trials,
-    }
-    config = build_config(preset, overrides, shortcuts)
-    check_resources(config)
+    config = run_config(
+        preset,
+        overrides,
+        seed=seed,
+        generations=generations,
+        population=population,
+        trials=trials,
+    )
     with new_run(
         out, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
     ) as run:

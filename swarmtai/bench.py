@@ -65,11 +65,22 @@ def bench_sim(
     The Taichi batch runs ``repeats`` times and its rate is that of the median run (a shared
     machine's slow moments skew a single run); every run's seconds are kept. ``evolved``
     (genomes of one task) adds the ``evolved`` case on that task only, with as many random
-    genomes beside it."""
+    genomes beside it. What cannot fit in memory or would take more than an hour is refused
+    first (:func:`check_bench_fits`)."""
     if repeats < 1:
         raise ValueError(f"repeats must be at least 1, not {repeats}")
     from swarmtai.sim.taichi_sim import TaichiSimulator
 
+    check_bench_fits(
+        tasks=tasks,
+        genomes=genomes,
+        trials=trials,
+        steps=steps,
+        repeats=repeats,
+        reference_worlds=reference_worlds,
+        reference_steps=reference_steps,
+        evolved=evolved,
+    )
     if evolved is not None:
         tasks = (task_of(evolved[0]),)
         genomes = len(evolved)

@@ -203,8 +203,7 @@ def evolve(
     arch: str,
 ) -> None:
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
-    from swarmtai.config import build_config
-    from swarmtai.resources import check_resources
+    from swarmtai.config import run_config
     from swarmtai.runs import new_run, resumed_run, run_dir_name
 
     if (preset is None) == (resume_dir is None):
@@ -232,15 +231,15 @@ def evolve(
             _run_evolution(run, arch=arch, quiet=quiet)
     else:
         assert preset is not None
-        shortcuts = {
-            "run.seed": seed,
-            "run.generations": generations,
-            "neat.population": population,
-            "run.trials": trials,
-        }
-        config = build_config(preset, overrides, shortcuts)
+        config = run_config(
+            preset,
+            overrides,
+            seed=seed,
+            generations=generations,
+            population=population,
+            trials=trials,
+        )
         run_dir = out or Path("runs") / run_dir_name(preset, config.run.seed)
-        check_resources(config)
         from swarmtai.sim import backend
 
         # the folder is checked before Taichi starts (an error exit then has no Taichi threads
@@ -631,22 +630,11 @@ def bench_sim_command(
     arch: str,
 ) -> None:
     """Robot-steps per second of the Taichi step and of the NumPy reference, both tasks."""
-    from swarmtai.bench import bench_sim, check_bench_fits, format_sim, load_evolved, task_of
+    from swarmtai.bench import bench_sim, format_sim, load_evolved, task_of
 
     evolved = None if population_path is None else load_evolved(population_path)
     if evolved is not None and tasks and task_of(evolved[0]) not in tasks:
         raise SwarmtaiError(f"{population_path} holds {task_of(evolved[0])} genomes")
-    check_bench_fits(
-        tasks=tasks or tuple(TASKS),
-        genomes=genomes,
-        trials=trials,
-        steps=steps,
-        repeats=repeats,
-        reference_worlds=reference_worlds,
-        reference_steps=reference_steps,
-        evolved=evolved,
-    )
-
     result = bench_sim(
         arch=arch,
         genomes=genomes,

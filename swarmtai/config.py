@@ -416,6 +416,32 @@ def build_config(
     return Config.from_dict(apply_overrides(data, overrides, shortcuts))
 
 
+def run_config(
+    preset: str,
+    overrides: Sequence[str] = (),
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    trials: int | None = None,
+) -> Config:
+    """The configuration of a new run of ``preset``, as ``swarmtai evolve`` and
+    :func:`swarmtai.api.evolve` build it: the overrides, then the shortcut values (None: not
+    given), refused when its batches or checkpoints cannot fit
+    (:func:`swarmtai.resources.check_resources`)."""
+    from swarmtai.resources import check_resources
+
+    shortcuts = {
+        "run.seed": seed,
+        "run.generations": generations,
+        "neat.population": population,
+        "run.trials": trials,
+    }
+    config = build_config(preset, overrides, shortcuts)
+    check_resources(config)
+    return config
+
+
 def preset_summaries(presets_file: Path | None = None) -> list[tuple[str, str]]:
     """(name, description) of every listed (non-abstract) preset, in file order."""
     presets = load_presets(presets_file)
