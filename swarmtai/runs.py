@@ -306,6 +306,27 @@ class Run:
             f"{', packed' if self.packed else ''})"
         )
 
+    def _repr_html_(self) -> str:
+        """A notebook shows the run as a small table: what it is and where it stands."""
+        import html
+
+        run, search = self.config.get("run", {}), self.config.get("search", {})
+        last = self.records[-1] if self.records else {}
+        rows = {
+            "folder": str(self.path),
+            "preset": self.config.get("preset") or run.get("task", "?"),
+            "search": f"{search.get('mode', '?')} on b_{search.get('behaviour', '?')}",
+            "seed": run.get("seed", "?"),
+            "generations": f"{self.generations} of {run.get('generations', '?')}",
+            "best so far": f"{last['best_so_far']:.4f}" if "best_so_far" in last else "-",
+            "archive": last.get("archive_size", "-"),
+            "layout": "packed" if self.packed else "loose",
+        }
+        cells = "".join(
+            f"<tr><th>{k}</th><td>{html.escape(str(v))}</td></tr>" for k, v in rows.items()
+        )
+        return f"<table>{cells}</table>"
+
     @property
     def generations(self) -> int:
         return len(self.records)

@@ -24,6 +24,11 @@ def test_a_run_and_a_run_set_in_one_line(tmp_path: Path) -> None:
         repr(run)
         == f"Run({str(tmp_path / 'sharing-fit-s0')!r}, sharing-fit seed 0, 50 generations finished)"
     )
+    table = run._repr_html_()
+    assert "<tr><th>generations</th><td>50 of 50</td></tr>" in table
+    assert "<tr><th>best so far</th><td>0.1000</td></tr>" in table
+    assert "<tr><th>layout</th><td>loose</td></tr>" in table
+    assert len(table) < 1000
     runs = load_runs(tmp_path)
     assert repr(runs) == "RunSet(Fit 2)"
     html = runs._repr_html_()
