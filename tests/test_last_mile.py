@@ -223,8 +223,8 @@ def test_presets_show_their_size_and_time(capsys) -> None:
     assert code == 0
     rows = {line.split()[0]: line for line in out.splitlines()}
     assert (
-        "400 gen x 200 genomes x 10 trials x 2500 steps   52m30s  Sharing, fitness"
+        "400 gen x 200 genomes x 10 trials x 2500 steps   52m38s  Sharing, fitness"
         in (rows["sharing-fit"])
     )
-    assert "250 gen x 200 genomes x 10 trials x 2500 steps   30m38s" in rows["aggregation-fit"]
-    assert "15 gen x 50 genomes x 2 trials x 2500 steps" in rows["smoke-sharing"]
+    assert "250 gen x 200 genomes x 10 trials x 2500 steps   30m46s" in rows["aggregation-fit"]
+    assert "10 gen x 100 genomes x 2 trials x 2500 steps" in rows["smoke-sharing"]
