@@ -91,6 +91,28 @@ def test_overwrite_never_deletes_what_swarmtai_did_not_make(tmp_path: Path, kind
     assert tree(tmp_path) == before
 
 
+def test_a_refused_folder_exits_before_taichi_ray_or_rerun_start(tmp_path: Path) -> None:
+    """The one SIGSEGV seen in CI was this refusal's child exiting after Taichi had started
+    (its threads torn down at exit). The folder is now refused first, so the exit has none of
+    Taichi, Ray or rerun loaded; 150 runs of the child under faulthandler, and 100 of a process
+    that starts Taichi and exits with code 2, did not crash."""
+    target = tmp_path / "data"
+    target.mkdir()
+    (target / "thesis.tex").write_text("chapter 1")
+    probe = (
+        "import sys\n"
+        "from swarmtai.cli import main\n"
+        "try:\n"
+        f"    main(['evolve', '--preset', 'tiny-sharing', '--out', {str(target)!r},\n"
+        "          '--overwrite'])\n"
+        "except SystemExit as stop:\n"
+        "    print(stop.code, *(m in sys.modules for m in ('taichi', 'ray', 'rerun')))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert done.stdout.split() == ["2", "False", "False", "False"], done.stderr
+    assert "nothing was touched" in done.stderr
+
+
 def test_out_root_is_refused_without_suggesting_overwrite(tmp_path: Path) -> None:
     done = swarmtai("evolve", "--preset", "tiny-sharing", "--out", "/", cwd=tmp_path)
     refused(done, "give a folder of its own")
