@@ -266,6 +266,20 @@ def sweep(
     if progress_stream is not None and any(state != "new" for state in states):
         progress_stream.write(resuming_line(specs, budgets) + "\n")
         progress_stream.flush()
+    if all(state == "done" for state in states):  # nothing to compute: no Ray to start
+        rows = [
+            run_one(c.to_dict(), str(x.run_dir.resolve()), "done", resources.arch)
+            for x, c in zip(specs, configs, strict=True)
+        ]
+        if progress_stream is not None:
+            names = [(x.run_dir.name, g) for x, g in zip(specs, budgets, strict=True)]
+            complete = SweepProgress.start(names, 0.0)
+            for row in rows:
+                name = Path(row["run_dir"]).name
+                complete.finish(name, row["generations"] - 1, row["best_so_far"])
+            progress_stream.write(complete.line(0.0) + "\n")
+            progress_stream.flush()
+        return sorted(rows, key=lambda r: (r["preset"], r["seed"]))
     neutral = tempfile.mkdtemp(prefix="swarmtai-ray-")
     # Ray's driver prints its notes (a task retried after a lost node, ...) on sys.stdout: they
     # go to stderr with the progress, so that stdout holds only the sweep's table or JSON
