@@ -103,18 +103,19 @@ def evaluate(
     :class:`Genome` or a genome file. Returns the fitness, the trials, the behaviours and the
     simulation's records (:class:`GenomeEvaluation`; ``.to_dict()`` is ``--json``'s object).
     """
-    from swarmtai.assessment import evaluate_genome, sim_params
+    from swarmtai.assessment import evaluate_genome
+    from swarmtai.sim.params import SimParams
+    from swarmtai.typed import section_from_dict
 
     if not isinstance(genome, Genome):
         genome = load_genome(genome)
-    overrides = [f"sim.{key}={_toml(value)}" for key, value in (sim or {}).items()]
     return evaluate_genome(
         genome,
         task,
         trials=trials,
         seed=seed,
         start=start,
-        params=sim_params(overrides),
+        params=section_from_dict(SimParams, dict(sim or {}), "sim"),  # checked as --set is
         robots=robots,
         measures=measures,
         arch=arch,
@@ -181,12 +182,3 @@ def evolve(
     ) as run:
         evolve_run(run, arch=arch, observers=make_observers(config, out, progress=progress))
     return load_run(out)
-
-
-def _toml(value: Any) -> str:
-    """A Python value as the TOML an override is read as."""
-    import json
-
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return json.dumps(value)  # numbers and strings are written the same way in TOML

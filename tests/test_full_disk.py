@@ -1,8 +1,8 @@
 """A full disk (issue 33): ENOSPC at the population, checkpoint or recording write of a
 generation, injected, and once on a real filesystem too small for the run (a tmpfs this test
-mounts). In each case the run stops with one ``error:`` line that says how to continue, the
-previous checkpoint is intact, and once there is room ``--resume`` finishes the run with the
-files of an uninterrupted one."""
+mounts, as root, as CI and the development machine allow). In each case the run stops with one
+``error:`` line that says how to continue, the previous checkpoint is intact, and once there is
+room ``--resume`` finishes the run with the files of an uninterrupted one."""
 
 from __future__ import annotations
 
@@ -110,8 +110,7 @@ def test_a_real_full_filesystem(tmp_path: Path) -> None:
     folder = tmp_path / "small"
     folder.mkdir()
     why = _mount(folder, "300k")
-    if why is not None:
-        pytest.skip(f"this machine refuses to mount a tmpfs ({why}); the injected cases stand")
+    assert why is None, f"the test needs to mount a tmpfs (as root): {why}"
     try:
         run = folder / "run"
         args = ["--generations", "6", "--quiet"]
