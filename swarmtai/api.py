@@ -37,6 +37,7 @@ from swarmtai.analysis.complexity import complexity_table
 from swarmtai.analysis.evidence import a12, a12_interval
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import best_so_far, compare_methods, highest_fitness, mann_whitney
+from swarmtai.analysis.quality import QualityDiversity, method_measures
 from swarmtai.analysis.report import markdown_table, task_tables
 from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
 from swarmtai.assessment import GenomeEvaluation
@@ -54,6 +55,7 @@ __all__ = [
     "BehaviourMap",
     "Genome",
     "GenomeEvaluation",
+    "QualityDiversity",
     "Run",
     "RunSet",
     "SparseCounts",
@@ -75,6 +77,7 @@ __all__ = [
     "mann_whitney",
     "markdown_table",
     "method_label",
+    "method_measures",
     "plots",
     "pooled_behaviours",
     "projection",

@@ -534,8 +534,8 @@ def reproduce(
 ) -> None:
     """Run the paper's study (resumably: a second call continues it) into OUT/runs, then write
     OUT/report: the report's figures and tables and paper-comparison.md, every published
-    number and claim beside ours with its test and verdict (extensions-comparison.md for the
-    extension study)."""
+    number and claim beside ours with its test and verdict (extensions-comparison.md and
+    variants-comparison.md for the extension and variants studies)."""
     from swarmtai.reproduce import reproduce as run_study
     from swarmtai.reproduce import select
     from swarmtai.sweep import Resources

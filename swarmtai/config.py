@@ -17,6 +17,7 @@ are errors naming the key.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import os
 import re
 import sys
@@ -25,11 +26,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from swarmtai.behaviours import behaviours_for, get_behaviour
+from swarmtai.behaviours import BEHAVIOURS, behaviours_for, get_behaviour
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.config import NeatConfig
-from swarmtai.search.schedule import RHO_SCHEDULES
-from swarmtai.search.scoring import MODES
+from swarmtai.search.strategies import (
+    OPTION_OWNERS,
+    STRATEGIES,
+    SearchContext,
+    Strategy,
+    get_strategy,
+)
 from swarmtai.search.weighting import SCALINGS
 from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.sim.params import SimParams
@@ -95,9 +101,15 @@ class RunSection:
             )
 
 
+def _every_strategy_options() -> dict[str, Any]:
+    return {name: strategy.Options() for name, strategy in STRATEGIES.items()}
+
+
 @dataclass(frozen=True)
 class SearchSection:
-    """What NEAT selects on (docs/evolution.md)."""
+    """What NEAT selects on (docs/evolution.md): the strategy (``mode``), the behaviour novelty
+    is computed on and how, and every registered strategy's options
+    (:mod:`swarmtai.search.strategies`), read as ``search.KEY`` (``search.rho``)."""
 
     mode: str = "fitness"
     behaviour: str = "simple"
@@ -113,22 +125,14 @@ class SearchSection:
     """none, or archive-spread: each component divided by its range over population and archive."""
     k: int = 15
     archive_probability: float = 0.02
-    pmcns_percentile: float = 0.5
-    pmcns_smoothing: float = 0.25
-    rho: float = 0.75
-    rho_schedule: str = "constant"
-    """How scalarization's novelty weight changes: constant (rho), linear (rho_start to
-    rho_end) or adaptive (from rho, within [rho_start, rho_end]; swarmtai.search.schedule)."""
-    rho_start: float = 1.0
-    rho_end: float = 0.5
-    rho_step: float = 0.05
-    rho_patience: int = 5
     knn: str = "auto"
     """auto (BallTree below 20 dimensions, brute force from 20 up), balltree or brute."""
+    strategy_options: dict[str, Any] = field(default_factory=_every_strategy_options)
+    """Strategy name -> its options (its ``Options`` dataclass); not a key of the file: each
+    option is its own key of ``[search]``."""
 
     def __post_init__(self) -> None:
-        if self.mode not in MODES:
-            raise SwarmtaiError(f"search.mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        get_strategy(self.mode)
         if self.knn not in ("auto", "balltree", "brute"):
             raise SwarmtaiError(f"search.knn must be auto, balltree or brute, got {self.knn!r}")
         if self.k < 1:
@@ -140,35 +144,79 @@ class SearchSection:
             )
         if any(w < 0 for w in self.behaviour_weights):
             raise SwarmtaiError("search.behaviour_weights must be >= 0")
-        if self.rho_schedule not in RHO_SCHEDULES:
+        if not 0.0 <= self.archive_probability <= 1.0:
             raise SwarmtaiError(
-                f"search.rho_schedule must be one of {', '.join(RHO_SCHEDULES)}, "
-                f"got {self.rho_schedule!r}"
+                f"search.archive_probability must lie in [0, 1], got {self.archive_probability}"
             )
-        if self.rho_schedule != "constant" and self.mode != "scalarization":
-            raise SwarmtaiError("search.rho_schedule applies to search.mode = scalarization")
-        if not 1 <= self.rho_patience <= 100_000:
-            raise SwarmtaiError(
-                f"search.rho_patience must be in 1..100000, got {self.rho_patience}"
+        for name, strategy in STRATEGIES.items():  # another strategy's own options: unset
+            if name == self.mode:
+                continue
+            defaults, given = strategy.Options(), self.strategy_options[name]
+            for key in strategy.exclusive_keys():
+                if getattr(given, key) != getattr(defaults, key):
+                    raise SwarmtaiError(f"search.{key} applies to search.mode = {name}")
+
+    def __getattr__(self, key: str) -> Any:
+        """A strategy option by its key (``search.pmcns_percentile``)."""
+        owner = OPTION_OWNERS.get(key)
+        if owner is None or key == "strategy_options":
+            raise AttributeError(key)
+        return getattr(self.strategy_options[owner], key)
+
+    @property
+    def options(self) -> Any:
+        """The options of the run's strategy."""
+        return self.strategy_options[self.mode]
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]) -> SearchSection:
+        """The section from the keys of ``[search]`` (its own and every strategy's)."""
+        if not isinstance(values, Mapping):
+            raise SwarmtaiError("[search] must be a table of keys")
+        own = {k: v for k, v in values.items() if k not in OPTION_OWNERS}
+        search = section_from_dict(
+            cls, own, "search", also_known=tuple(OPTION_OWNERS), hidden=("strategy_options",)
+        )
+        options: dict[str, Any] = {
+            name: section_from_dict(
+                strategy.Options,
+                {k: v for k, v in values.items() if OPTION_OWNERS.get(k) == name},
+                "search",
             )
-        for name in (
-            "archive_probability",
-            "pmcns_percentile",
-            "pmcns_smoothing",
-            "rho",
-            "rho_start",
-            "rho_end",
-            "rho_step",
-        ):
-            if not 0.0 <= getattr(self, name) <= 1.0:
-                raise SwarmtaiError(f"search.{name} must lie in [0, 1], got {getattr(self, name)}")
-        low, high = min(self.rho_start, self.rho_end), max(self.rho_start, self.rho_end)
-        if self.rho_schedule == "adaptive" and not low <= self.rho <= high:
-            raise SwarmtaiError(  # refused, not clamped: the run would start where asked
-                f"search.rho = {self.rho:g} lies outside the adaptive schedule's range "
-                f"[{low:g}, {high:g}] (search.rho_start, search.rho_end); the schedule starts at "
-                "rho and keeps it within that range"
-            )
+            for name, strategy in STRATEGIES.items()
+        }
+        return dataclasses.replace(search, strategy_options=options)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The keys of ``[search]`` in the order config.toml has listed them since the first run
+        format: the common keys, the first format's strategies' options, ``knn``; then the
+        options of a later strategy when it is the run's (another's are at their defaults)."""
+        common = section_to_dict(self)
+        common.pop("strategy_options")
+        knn = common.pop("knn")
+        out = dict(common)
+        for name, strategy in STRATEGIES.items():
+            if strategy.format_1:
+                out.update(section_to_dict(self.strategy_options[name]))
+        out["knn"] = knn
+        if not STRATEGIES[self.mode].format_1:
+            out.update(section_to_dict(self.options))
+        return out
+
+    def strategy(self, generations: int) -> Strategy:
+        """A fresh instance of the run's strategy for a run of ``generations`` generations."""
+        measure = BEHAVIOURS[self.behaviour]
+        context = SearchContext(
+            measure=measure,
+            behaviour_options=measure.options(self.behaviour_options),
+            weights=self.behaviour_weights,
+            scaling=self.behaviour_scaling,
+            k=self.k,
+            archive_probability=self.archive_probability,
+            knn=self.knn,
+            generations=generations,
+        )
+        return STRATEGIES[self.mode](context, self.options)
 
 
 @dataclass(frozen=True)
@@ -212,7 +260,8 @@ class Config:
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"preset": self.preset, "description": self.description}
         for name in SECTIONS:
-            out[name] = section_to_dict(getattr(self, name))
+            section = getattr(self, name)
+            out[name] = section.to_dict() if name == "search" else section_to_dict(section)
         return out
 
     @classmethod
@@ -222,7 +271,9 @@ class Config:
         if unknown:
             raise SwarmtaiError(f"unknown section [{unknown[0]}]")
         sections: dict[str, Any] = {
-            name: section_from_dict(kind, obj.get(name, {}), name)
+            name: SearchSection.from_dict(obj.get(name, {}))
+            if name == "search"
+            else section_from_dict(kind, obj.get(name, {}), name)
             for name, kind in SECTIONS.items()
         }
         config = cls(
@@ -244,9 +295,10 @@ def check_behaviour(config: Config) -> None:
     options = behaviour.options(s.behaviour_options)
     behaviour.check(options, config.sim)
     behaviour.check_task(options, get_task(config.run.task, config.run.robots))
+    task = get_task(config.run.task, config.run.robots)
+    size = behaviour.dimension(options, config.sim, task)
+    STRATEGIES[s.mode].check(s.options, size)
     if s.behaviour_weights or s.behaviour_scaling != "none":
-        task = get_task(config.run.task, config.run.robots)
-        size = behaviour.dimension(options, config.sim, task)
         if size is None:
             raise SwarmtaiError(
                 f"search.behaviour_weights and behaviour_scaling apply to vector behaviours, "

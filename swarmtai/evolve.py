@@ -53,7 +53,7 @@ from swarmtai.runs import (
     write_run_config,
 )
 from swarmtai.search.novelty import Archive
-from swarmtai.search.scoring import Scorer
+from swarmtai.search.strategies import Generation
 from swarmtai.tasks import get_task
 from swarmtai.tasks.base import Task
 from swarmtai.tasks.placement import random_poses
@@ -254,8 +254,8 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
     seed = config.run.seed
     task = get_task(config.run.task, config.run.robots)
     s = config.search
-    scorer = Scorer.from_config(s, config.run.generations)
-    measure, options = scorer.measure, scorer.options  # the run's behaviour measure
+    strategy = s.strategy(config.run.generations)
+    measure, options = strategy.context.measure, strategy.context.behaviour_options
     states = measure.sampling(options)  # the kernel's state accumulators it needs
     simulator = TaichiSimulator(task, config.sim, arch=arch, states=states)  # bad --arch fails
     names = run_behaviours(config)
@@ -275,20 +275,10 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
         best_so_far = checkpoint.best_so_far
         evaluations = checkpoint.evaluations
         kept = None
-        if checkpoint.archive_size > 0:  # only the novelty modes keep an archive
-            stored = read_npz(run_dir / "archive.npz")
-            rows = from_arrays(stored, "behaviours")
-            assert rows is not None  # runs.validate_resume read it
-            kept = Archive.like(rows)
-            kept.behaviours, kept.generations = rows, stored["generation"]
-        scorer.restore(
-            {
-                "mc": checkpoint.mc,
-                "archive_size": checkpoint.archive_size,
-                "schedule": checkpoint.schedule,
-            },
-            kept,
-        )
+        if checkpoint.archive_size > 0:  # a strategy that keeps an archive
+            kept = Archive.from_arrays(read_npz(run_dir / "archive.npz"))  # validated
+            kept.truncate(checkpoint.archive_size)  # rows of discarded generations dropped
+        strategy.restore(checkpoint.strategy_state(type(strategy)), kept)
     wants_trajectories = any(o.wants_trajectories for o in observers)
 
     def trajectory(g: int, genome: Genome) -> npt.NDArray[np.float32] | None:
@@ -310,7 +300,7 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
         timer = PhaseTimer()
         seconds, lap = timer.seconds, timer.lap
 
-        genomes = population.ask()
+        genomes = strategy.ask(population)
         lap("neat")
         phenotypes = [compile_genome(genome) for genome in genomes]
         lap("compile")
@@ -325,8 +315,8 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
         if not measure.stored:  # a measure of its own accumulators, computed for this run only
             behaviours[s.behaviour] = measure.describe(task, ev.result, config.sim, options)
         lap("simulation")
-        rho = scorer.rho_of(g) if s.mode == "scalarization" else None  # before it adapts
-        scores = scorer.score(ev.fitness, behaviours[s.behaviour], g, scoring_rng)
+        generation = Generation(g, ev.fitness, behaviours[s.behaviour], genomes)
+        scores = strategy.score(generation, scoring_rng)
         lap("novelty")
         best = int(np.argmax(ev.fitness))
         post_poses = stream_poses(config, task, g, POST_TRIALS, config.run.post_trials)
@@ -337,9 +327,10 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
         )
         best_so_far = post if best_so_far is None else max(best_so_far, post)
         lap("post_evaluation")
-        report = population.tell(scores)
+        species = strategy.tell(population, scores)
         lap("neat")
         evaluations += len(genomes)
+        archive_size = len(strategy.archive) if strategy.archive is not None else 0
         complexity = np.array([genome.complexity for genome in genomes])
         path = trajectory(g, genomes[best]) if wants_trajectories else None
         record = {
@@ -348,10 +339,9 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
             "mean_fitness": float(ev.fitness.mean()),
             "post_fitness": post,
             "best_so_far": best_so_far,
-            "mc": scorer.mc if s.mode == "pmcns" else None,
-            "rho": rho,
-            "archive_size": scorer.state()["archive_size"],
-            "species": report.species,
+            **strategy.record(),
+            "archive_size": archive_size,
+            "species": species,
             "best_complexity": int(complexity[best]),
             "min_complexity": int(complexity.min()),
             "evaluations": evaluations,
@@ -368,9 +358,7 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
         }
         for n, b in behaviours.items():
             pop_arrays.update(to_arrays(b, f"behaviour_{n}"))
-        archive = None
-        if scorer.archive is not None:
-            archive = (scorer.archive.behaviours, scorer.archive.generations)
+        archive = None if strategy.archive is None else strategy.archive.to_arrays()
         seconds["total"] = sum(seconds.values())
         with deferred_interrupt():
             writer.write_generation(
@@ -385,7 +373,8 @@ def _generations(run: OpenRun, *, arch: str, observers: Sequence[Observer]) -> S
                     scoring_rng=dict(scoring_rng.bit_generator.state),
                     best_so_far=best_so_far,
                     evaluations=evaluations,
-                    **scorer.state(),
+                    archive_size=archive_size,
+                    strategy=strategy.state(),
                 ),
             )
     summary = Summary(run_dir, config.run.generations, best_so_far, record)

@@ -81,6 +81,7 @@ class RerunObserver:
         rec.log("fitness/mc", rr.SeriesLines(names="minimal criterion"), static=True)
         rec.log("search/archive_size", rr.SeriesLines(names="archive size"), static=True)
         rec.log("search/species", rr.SeriesLines(names="species"), static=True)
+        rec.log("search/cells", rr.SeriesLines(names="grid cells filled"), static=True)
         cfg = info.config
         rec.log(
             "description",
@@ -120,6 +121,7 @@ class RerunObserver:
             ("rho", "search/rho"),
             ("archive_size", "search/archive_size"),
             ("species", "search/species"),
+            ("cells", "search/cells"),
         ):
             if r.get(key) is not None:
                 rec.log(entity, rr.Scalars(float(r[key])))
@@ -195,10 +197,12 @@ class ProgressObserver:
         left = self.total - g - 1
         eta = (time.perf_counter() - self.began) / done * left
         mc = f" mc {r['mc']:.4f}" if r.get("mc") is not None else ""
+        grid = f"  cells {r['cells']}" if r.get("cells") is not None else ""  # a grid's elites
+        species = f"  species {r['species']}" if r.get("species") is not None else ""
         self._line(
             f"gen {g}/{self.total - 1}  best {r['best_fitness']:.4f}  post {r['post_fitness']:.4f}"
-            f"  best-so-far {r['best_so_far']:.4f}{mc}  archive {r['archive_size']}"
-            f"  species {r['species']}  ETA {duration(eta)}"
+            f"  best-so-far {r['best_so_far']:.4f}{mc}  archive {r['archive_size']}{grid}"
+            f"{species}  ETA {duration(eta)}"
         )
 
     def finish(self, summary: Summary) -> None:

@@ -88,6 +88,16 @@ EXTENSION_PRESETS = (
     "sharing-scalarization-adaptive",
 )
 """The extension study's configurations (docs/extensions.md)."""
+VARIANT_PRESETS = (
+    "sharing-mcns",
+    "sharing-nsga-novelty",
+    "sharing-nslc",
+    "aggregation-nslc",
+    "sharing-map-elites",
+    "aggregation-map-elites",
+)
+"""The presets of the novelty-search variants the paper names but does not run (§2.2) and of
+the quality-diversity methods that followed (docs/variants.md)."""
 EXTENSION_SIZE = (
     "run.generations=60",
     "neat.population=100",
@@ -96,6 +106,18 @@ EXTENSION_SIZE = (
 )
 """The extension study's size per run: 11 configurations x 8 seeds in about 1.5 hours on a
 2-core CPU (docs/extensions.md)."""
+
+VARIANT_STUDY = (
+    "sharing-fit",
+    "sharing-ns",
+    "sharing-pmcns",
+    "sharing-mcns",
+    "sharing-nsga-novelty",
+    "sharing-nslc",
+    "sharing-map-elites",
+)
+"""The variants study's configurations: the paper's Fit, NS-simple and PMCNS beside the
+variants it names and the quality-diversity methods (docs/variants.md)."""
 
 STUDIES = {
     "paper": Study(
@@ -161,9 +183,22 @@ STUDIES = {
         summary="the generic measures, b_extra scaled and dynamic rho, 8 seeds each",
         claims="extensions",
     ),
+    "variants": Study(
+        "variants",
+        "the novelty-search variants the paper names in §2.2 (MCNS, novelty-based "
+        "multiobjectivisation) and the quality-diversity methods that followed (NSLC, "
+        "MAP-Elites) against Fit, NS-simple and PMCNS on resource sharing, with QD-score and "
+        "coverage for every method; 10 seeds each, 60 generations, population 100, 5 trials "
+        "of the paper's 2500 steps, 20 post-evaluation trials",
+        VARIANT_STUDY,
+        10,
+        EXTENSION_SIZE,
+        summary="MCNS, multiobjectivisation, NSLC and MAP-Elites beside Fit, NS and PMCNS",
+        claims="variants",
+    ),
 }
 
-CLAIMS_FILES = ("paper", "extensions")
+CLAIMS_FILES = ("paper", "extensions", "variants")
 
 
 def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) -> Study:

@@ -5,7 +5,8 @@ RUN_DIR/
   config.toml               resolved configuration (preset + overrides + seed)
   generations.jsonl         one JSON object per finished generation
   population/gen-NNNN.npz   fitness, score, complexity, behaviour_<name> per individual
-  archive.npz               novelty archive: behaviours (A, D), generation (A,)
+  archive.npz               novelty archive: behaviours (A, D), generation (A,), fitness (A,)
+                            where the strategy keeps it (NSLC)
   best/gen-NNNN.json        the generation's highest-fitness genome (genome JSON)
   checkpoint.json           everything needed to resume (written atomically, last)
   run.rrd                   the rerun recording
@@ -58,7 +59,9 @@ from swarmtai.packed import (
     read_packed_population,
 )
 
-CHECKPOINT_FORMAT = "swarmtai-checkpoint/1"
+CHECKPOINT_FORMAT = "swarmtai-checkpoint/2"
+CHECKPOINT_FORMAT_1 = "swarmtai-checkpoint/1"
+"""The first format, read for resuming runs made before the strategy registry."""
 RUN_FORMAT = "swarmtai-run/1"
 CONFIG, GENERATIONS, ARCHIVE, CHECKPOINT, RECORDING, MARKER, LOCK = (
     "config.toml",
@@ -128,7 +131,7 @@ class RunWriter:
         record: dict[str, Any],
         population: dict[str, npt.NDArray[Any]],
         best: Genome,
-        archive: tuple[Any, npt.NDArray[np.int64]] | None,
+        archive: dict[str, npt.NDArray[Any]] | None,
         checkpoint: Checkpoint,
     ) -> None:
         _fault(generation, "population")
@@ -138,13 +141,8 @@ class RunWriter:
             best_path(self.dir, generation), json.dumps(genome_to_dict(best), indent=1) + "\n"
         )
         _fault(generation, "archive")
-        if archive is not None:
-            from swarmtai.behaviours.values import to_arrays
-
-            write_npz(
-                self.dir / ARCHIVE,
-                {**to_arrays(archive[0], "behaviours"), "generation": archive[1]},
-            )
+        if archive is not None:  # the arrays of the strategy's archive (Archive.to_arrays)
+            write_npz(self.dir / ARCHIVE, archive)
         _fault(generation, "record")
         with open(self.dir / GENERATIONS, "a", encoding="utf-8") as fh:
             fh.write(json.dumps(record) + "\n")
@@ -157,44 +155,54 @@ class RunWriter:
 @dataclass(frozen=True)
 class Checkpoint:
     """What a run needs to go on after ``generation`` (``checkpoint.json``,
-    ``swarmtai-checkpoint/1``): the NEAT population (its ``to_dict``), the scoring generator's
-    state, the scorer's state (the PMCNS criterion ``mc`` and how many archive rows count), the
-    best post-evaluated fitness so far and the evaluations made. Read with
-    :func:`read_checkpoint`; :func:`validate_resume` checks every field."""
+    ``swarmtai-checkpoint/2``): the NEAT population (its ``to_dict``), the scoring generator's
+    state, how many rows of ``archive.npz`` count, the best post-evaluated fitness so far, the
+    evaluations made, and the search strategy's state as one entry (its ``state()``:
+    :mod:`swarmtai.search.strategies`). Read with :func:`read_checkpoint`, which also reads the
+    first format (``/1``, whose strategy fields were ``mc`` and ``schedule``);
+    :func:`validate_resume` checks every field."""
 
     generation: int
     population: dict[str, Any]
     scoring_rng: dict[str, Any]
-    mc: float
     archive_size: int
     best_so_far: float | None
     evaluations: int
-    schedule: dict[str, Any] | None = None
-    """The adaptive rho schedule's state (swarmtai.search.schedule); None for every other run,
-    whose file has no such key."""
+    strategy: dict[str, Any] = field(default_factory=dict)
+    """The strategy's state; in a first-format checkpoint, its strategy fields as stored."""
+    format_1: bool = False
+    """True when read from a first-format file."""
 
     @property
     def next_generation(self) -> int:
         """The first generation a resume computes."""
         return self.generation + 1
 
+    def strategy_state(self, strategy: Any) -> dict[str, Any]:
+        """The state of the run's ``strategy`` (a :class:`~swarmtai.search.strategies.Strategy`
+        class), converted from a first-format checkpoint's fields where need be."""
+        if self.format_1:
+            return dict(strategy.state_from_format_1(self.strategy))
+        return dict(self.strategy)
+
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``checkpoint.json`` (keys in the file's order)."""
+        """The JSON object of ``checkpoint.json`` (keys in the file's order; always the
+        present format)."""
         return {
             "format": CHECKPOINT_FORMAT,
             "generation": self.generation,
             "population": self.population,
             "scoring_rng": self.scoring_rng,
-            "mc": self.mc,
             "archive_size": self.archive_size,
             "best_so_far": self.best_so_far,
             "evaluations": self.evaluations,
-            **({} if self.schedule is None else {"schedule": self.schedule}),
+            "strategy": self.strategy,
         }
 
 
-CHECKPOINT_FIELDS = tuple(f for f in Checkpoint.__dataclass_fields__ if f != "schedule")
-"""The keys every checkpoint holds (``schedule`` only an adaptive run's)."""
+CHECKPOINT_FIELDS: tuple[str, ...] = ("generation", "population", "scoring_rng", "archive_size")
+CHECKPOINT_FIELDS += ("best_so_far", "evaluations")
+"""The keys every checkpoint holds besides its format and strategy state."""
 
 
 def read_checkpoint(run_dir: Path) -> Checkpoint | None:
@@ -214,12 +222,22 @@ def read_checkpoint(run_dir: Path) -> Checkpoint | None:
         obj = json.loads(text)
     except (OSError, ValueError, RecursionError) as exc:
         raise SwarmtaiError(f"corrupt checkpoint {path}: {type(exc).__name__}") from exc
-    if not isinstance(obj, dict) or obj.get("format") != CHECKPOINT_FORMAT:
+    formats = (CHECKPOINT_FORMAT, CHECKPOINT_FORMAT_1)
+    if not isinstance(obj, dict) or obj.get("format") not in formats:
         raise SwarmtaiError(f"corrupt checkpoint {path}: not a {CHECKPOINT_FORMAT} file")
-    for key in CHECKPOINT_FIELDS:
+    first = obj["format"] == CHECKPOINT_FORMAT_1
+    for key in (*CHECKPOINT_FIELDS, "mc" if first else "strategy"):
         if key not in obj:
             raise SwarmtaiError(f"corrupt checkpoint {path}: missing '{key}'")
-    return Checkpoint(**{key: obj[key] for key in CHECKPOINT_FIELDS}, schedule=obj.get("schedule"))
+    if first:
+        strategy = {key: obj[key] for key in ("mc", "schedule") if key in obj}
+    else:
+        strategy = obj["strategy"]
+    if not isinstance(strategy, dict):
+        raise SwarmtaiError(f"corrupt checkpoint {path}: its strategy state is not an object")
+    return Checkpoint(
+        **{key: obj[key] for key in CHECKPOINT_FIELDS}, strategy=strategy, format_1=first
+    )
 
 
 def read_records(run_dir: Path) -> list[dict[str, Any]]:
@@ -755,26 +773,18 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
         value = getattr(checkpoint, key)
         if not _is_int(value) or value < 0:
             raise SwarmtaiError(f"{where}: {key} {value!r} is not a count")
-    if not _is_number(checkpoint.mc):
-        raise SwarmtaiError(f"{where}: mc {checkpoint.mc!r} is not a number")
     if checkpoint.best_so_far is not None and not _is_fitness(checkpoint.best_so_far):
         raise SwarmtaiError(f"{where}: best_so_far {checkpoint.best_so_far!r} is not a fitness")
-    if config.search.rho_schedule == "adaptive":
-        schedule = checkpoint.schedule
-        s = config.search
-        low, high = min(s.rho_start, s.rho_end), max(s.rho_start, s.rho_end)
-        if (
-            not isinstance(schedule, dict)
-            or not _is_number(schedule.get("rho"))
-            or not low <= schedule["rho"] <= high
-            or not (schedule.get("best") is None or _is_fitness(schedule.get("best")))
-            or not _is_int(schedule.get("stalled"))
-            or not 0 <= schedule["stalled"] < s.rho_patience
-        ):
-            raise SwarmtaiError(
-                f"{where}: bad rho schedule state {schedule!r} (rho in [{low:g}, {high:g}], "
-                f"stalled in 0..{s.rho_patience - 1})"
-            )
+    from swarmtai.search.strategies import STRATEGIES
+
+    strategy = STRATEGIES[config.search.mode]
+    try:
+        state = checkpoint.strategy_state(strategy)
+        problem = strategy.check_state(state, config.search.options)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        problem = f"bad {strategy.name} state ({type(exc).__name__})"
+    if problem is not None:
+        raise SwarmtaiError(f"{where}: {problem}")
     try:
         rng = np.random.default_rng()
         rng.bit_generator.state = checkpoint.scoring_rng
@@ -831,6 +841,15 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
             g,
             checkpoint.archive_size,
         )
+        fitness = stored.get("fitness")
+        if strategy.keeps_fitness and fitness is None:
+            raise SwarmtaiError(
+                f"{run_dir / ARCHIVE} holds no fitness; a {strategy.name} run needs it"
+            )
+        if fitness is not None and (
+            fitness.shape != (rows,) or not np.all((fitness >= 0.0) & (fitness <= 1.0))
+        ):
+            raise SwarmtaiError(f"{run_dir / ARCHIVE}: its fitness is not one in [0, 1] per row")
     return config, checkpoint
 
 

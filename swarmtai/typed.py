@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from typing import Any, TypeVar
 
 from swarmtai.errors import SwarmtaiError
@@ -20,20 +20,30 @@ MAX_MAGNITUDE = 1e9
 """No configuration number is larger than this (nor infinite, nor NaN)."""
 
 
-def section_from_dict(cls: type[T], values: Mapping[str, Any], section: str) -> T:
-    """Build the frozen dataclass ``cls`` from ``values``, checking keys and types."""
+def section_from_dict(
+    cls: type[T],
+    values: Mapping[str, Any],
+    section: str,
+    *,
+    also_known: Collection[str] = (),
+    hidden: Collection[str] = (),
+) -> T:
+    """Build the frozen dataclass ``cls`` from ``values``, checking keys and types.
+    ``hidden``: fields of ``cls`` that are not keys; ``also_known``: keys of the section read
+    elsewhere (offered, like the fields, when an unknown key looks like one)."""
     if not isinstance(values, Mapping):
         raise SwarmtaiError(f"[{section}] must be a table of keys")
     defaults = cls()
-    known = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    known = {f.name for f in dataclasses.fields(cls)} - set(hidden)  # type: ignore[arg-type]
     converted: dict[str, Any] = {}
     for key, value in values.items():
         if key not in known:
-            close = difflib.get_close_matches(str(key), sorted(known), n=3)
+            every = sorted(known | set(also_known))
+            close = difflib.get_close_matches(str(key), every, n=3)
             if close:
                 hint = f"did you mean {' or '.join(f'{section}.{c}' for c in close)}?"
             else:
-                hint = f"the keys of [{section}]: {', '.join(sorted(known)) or 'none'}"
+                hint = f"the keys of [{section}]: {', '.join(every) or 'none'}"
             raise SwarmtaiError(f"unknown key {section}.{key} ({hint})")
         default = getattr(defaults, key)
         expected = type(default)

@@ -14,7 +14,7 @@ from swarmtai.config import (
 )
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evolve import evolve
-from swarmtai.reproduce import EXTENSION_PRESETS, PAPER_PRESETS
+from swarmtai.reproduce import EXTENSION_PRESETS, PAPER_PRESETS, VARIANT_PRESETS
 
 PAPER = list(PAPER_PRESETS)
 EXTENSIONS = [p for p in EXTENSION_PRESETS if p not in PAPER_PRESETS]
@@ -29,7 +29,8 @@ TINY = [
 
 
 def test_the_papers_configurations_are_all_there() -> None:
-    assert [n for n in LISTED if not n.startswith(("smoke-", "tiny-"))] == PAPER + EXTENSIONS
+    listed = [n for n in LISTED if not n.startswith(("smoke-", "tiny-"))]
+    assert listed == PAPER + EXTENSIONS + list(VARIANT_PRESETS)
     assert all(description for _, description in preset_summaries())
 
 
@@ -55,7 +56,10 @@ def test_paper_parameters(name, task, mode, behaviour, generations) -> None:
 
 @pytest.mark.parametrize("name", LISTED)
 def test_every_preset_runs_one_tiny_generation(name, tmp_path, taichi_cpu) -> None:
-    config = build_config(name, TINY)
+    tiny = list(TINY)
+    if name == "aggregation-map-elites":  # 50 steps: b_cmcl has one sample per measure
+        tiny += ["search.map_elites_x=0", "search.map_elites_y=1"]
+    config = build_config(name, tiny)
     summary = evolve(config, tmp_path / name)
     assert summary.generations == 1
     assert summary.last is not None

@@ -131,12 +131,12 @@ def test_an_interrupted_adaptive_run_resumes_with_its_rho(tmp_path: Path, taichi
         evolve(config, stopped, observers=[StopAt(3)])
     checkpoint = json.loads((stopped / "checkpoint.json").read_text())
     assert checkpoint["generation"] == 2
-    assert set(checkpoint["schedule"]) == {"rho", "best", "stalled"}
+    assert set(checkpoint["strategy"]) == {"rho", "best", "stalled"}
     forged_dir = tmp_path / "forged"
     shutil.copytree(stopped, forged_dir)
     evolve(config, stopped, resume=True)
     assert contents(stopped) == contents(whole)
-    final = json.loads((whole / "checkpoint.json").read_text())["schedule"]
+    final = json.loads((whole / "checkpoint.json").read_text())["strategy"]
     assert 0.5 <= final["rho"] <= 1.0
     # a forged schedule state is refused: rho outside [0.5, 1.0], a best that is no fitness, a
     # stall as long as the patience (it is reset there)
@@ -145,7 +145,7 @@ def test_an_interrupted_adaptive_run_resumes_with_its_rho(tmp_path: Path, taichi
     path = forged_dir / "checkpoint.json"
     for key, value in (("rho", 5.0), ("rho", -1.0), ("rho", 0.25), ("best", 7.0), ("stalled", 1)):
         forged = json.loads(path.read_text())
-        forged["schedule"][key] = value
+        forged["strategy"][key] = value
         path.write_text(json.dumps(forged))
         with pytest.raises(SwarmtaiError, match="bad rho schedule state"):
             validate_resume(forged_dir)

@@ -215,3 +215,49 @@ def test_the_notebooks_use_only_the_public_api() -> None:
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
     assert done.stdout.split() == ["False", "False"], done.stderr
     assert Path("swarmtai/py.typed").is_file()
+
+
+GENERAL_WORDS = {"fitness", "random", "novelty"}
+"""Strategy names that are also the names of other things (the task fitness, a benchmark case,
+a timing phase): the scan below looks for the others, and for any comparison of a mode."""
+
+
+def _names_a_strategy(path: Path) -> list[str]:
+    from swarmtai.search.strategies import STRATEGIES
+
+    distinctive = set(STRATEGIES) - GENERAL_WORDS
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = [f"{line}: {text!r}" for line, text in _string_constants(path) if text in distinctive]
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Compare):
+            continue
+        sides = [node.left, *node.comparators]
+        mode = any(
+            (isinstance(s, ast.Attribute) and s.attr == "mode")
+            or (isinstance(s, ast.Name) and s.id == "mode")
+            for s in sides
+        )
+        if mode and any(isinstance(s, (ast.Constant, ast.Tuple)) for s in sides):
+            found.append(f"{node.lineno}: compares a mode with a literal")
+    where = path.relative_to(ROOT) if ROOT in path.parents else path.name
+    return [f"{where}:{item}" for item in found]
+
+
+def test_no_module_outside_the_registry_names_a_strategy() -> None:
+    """The configuration, the loop, the run files, the observers and the report go through
+    swarmtai.search.strategies: adding a strategy touches its module and its registration."""
+    registry = ROOT / "swarmtai" / "search" / "strategies"
+    paths = [p for p in sorted((ROOT / "swarmtai").rglob("*.py")) if registry not in p.parents]
+    assert [item for path in paths for item in _names_a_strategy(path)] == []
+
+
+def test_the_scan_for_strategy_names_finds_one() -> None:
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "m.py"
+        path.write_text(
+            '"""pmcns in a docstring is fine."""\nif cfg.mode == "x":\n    M = "pmcns"\n'
+        )
+        found = [item.split(":", 1)[1] for item in _names_a_strategy(path)]
+    assert sorted(found) == ["2: compares a mode with a literal", "3: 'pmcns'"]

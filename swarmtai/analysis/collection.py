@@ -9,31 +9,26 @@ from typing import Any
 
 from swarmtai.errors import SwarmtaiError
 from swarmtai.runs import CONFIG, Run, load_run, read_config_file
-
-PREFIX = {
-    "fitness": "Fit",
-    "random": "Random",
-    "novelty": "NS",
-    "pmcns": "PMCNS",
-    "scalarization": "Scal",
-}
+from swarmtai.search.strategies import STRATEGIES
 
 
 def method_label(config: Mapping[str, Any]) -> str:
-    """The paper's method names: Fit, Random, NS-<bc>, PMCNS-<bc>, Scal-<bc> (e.g. NS-cmcl),
-    and for the extensions (docs/extensions.md) the behaviour's weighting (``-weighted``,
-    ``-scaled``) and a rho schedule other than the constant one (``Scal-simple-linear``)."""
+    """The paper's method names: the strategy's label (Fit, Random, NS, PMCNS, Scal), for a
+    novelty-based one its behaviour (NS-cmcl), and for the extensions (docs/extensions.md) the
+    behaviour's weighting (``-weighted``, ``-scaled``) and what the strategy adds of its options
+    (a rho schedule other than the constant one: ``Scal-simple-linear``)."""
     search = config["search"]
     mode = search["mode"]
-    label = PREFIX.get(mode, mode)
-    if mode in ("novelty", "pmcns", "scalarization"):
+    strategy = STRATEGIES.get(mode)
+    label = mode if strategy is None else strategy.label
+    if strategy is not None and strategy.uses_behaviour:
         label += f"-{search['behaviour']}"
         if search.get("behaviour_weights"):
             label += "-weighted"
         if search.get("behaviour_scaling", "none") != "none":
             label += "-scaled"
-        if search.get("rho_schedule", "constant") != "constant":
-            label += f"-{search['rho_schedule']}"
+    if strategy is not None:
+        label += strategy.label_suffix(search)
     return label
 
 

@@ -276,6 +276,9 @@ def _paper_side(claim: PaperClaim) -> str:
     if claim.kind == "share_of_runs":
         side = "below" if claim.below else "at or above"
         return f"{_given(claim.paper_share):.0%} of {a} runs {side} {_given(claim.threshold):g}"
+    if claim.kind == "more_often":
+        a, b = claim.methods
+        return f"{a} reaches {claim.threshold:g} in more runs than {b}"
     if claim.kind == "simpler":
         levels = ", ".join(f"{x:g}" for x in claim.levels)
         return f"{a} less complex than {b} at levels {levels}" + (f", {alpha}" if alpha else "")
@@ -376,14 +379,94 @@ def _inconclusive(least: float, power: float, interval: tuple[float, float], alp
     )
 
 
+def per_run(claim: PaperClaim, runs: Sequence[Run]) -> npt.NDArray[np.float64]:
+    """Each run's value of the claim's ``quantity``: its highest post-evaluated fitness, or its
+    QD-score or coverage over the task's quality-diversity grid (swarmtai.analysis.quality)."""
+    if claim.quantity == "highest":
+        return highest_fitness(runs)
+    from swarmtai.analysis.quality import method_measures
+    from swarmtai.tasks import TASKS
+
+    explored = TASKS[claim.task].exploration if claim.task in TASKS else None
+    if explored is None:
+        raise SwarmtaiError(f"{claim.id}: the {claim.task} task has no quality-diversity grid")
+    measures, _ = method_measures(runs, explored[0])
+    return np.array([getattr(m, claim.quantity) for m in measures])
+
+
 def _greater(
     claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
 ) -> Check:
     (a, b), (ra, rb) = claim.methods[:2], groups[:2]
-    ha, hb = highest_fitness(ra), highest_fitness(rb)
+    ha, hb = per_run(claim, ra), per_run(claim, rb)
     judge = _two_sample if claim.kind == "greater" else _no_difference
     ours = f"{_summary(a, ha)} vs {_summary(b, hb)}"
+    if claim.quantity != "highest":
+        ours = f"{claim.quantity.replace('_', '-')}: {ours}"
     return Check(claim.id, claim.source, claim.text, paper, ours, **judge(claim, ha, hb, rng))
+
+
+def fisher_power(share_a: float, share_b: float, n_a: int, n_b: int, alpha: float) -> float:
+    """The chance that the one-sided Fisher exact test (A's share above B's) rejects at
+    ``alpha`` when the true shares are ``share_a`` and ``share_b`` (summed exactly over the
+    (n_a + 1)(n_b + 1) outcomes)."""
+    from scipy.stats import binom, fisher_exact
+
+    total = 0.0
+    for ka in range(n_a + 1):
+        for kb in range(n_b + 1):
+            test = fisher_exact([[ka, n_a - ka], [kb, n_b - kb]], alternative="greater")
+            if test.pvalue < alpha:
+                total += binom.pmf(ka, n_a, share_a) * binom.pmf(kb, n_b, share_b)
+    return float(total)
+
+
+def _more_often(
+    claim: PaperClaim, groups: list[list[Run]], paper: str, rng: np.random.Generator
+) -> Check:
+    """A claim that the first method reaches ``threshold`` in a larger share of its runs than
+    the second (its highest post-evaluated fitness): one-sided Fisher exact tests each way; the
+    power is to find a share LARGE_SHARE_SHIFT above the second method's."""
+    from scipy.stats import fisher_exact
+
+    threshold, alpha = _given(claim.threshold), _given(claim.alpha)
+    (a, b), (ra, rb) = claim.methods[:2], groups[:2]
+    ka = int((highest_fitness(ra) >= threshold).sum())
+    kb = int((highest_fitness(rb) >= threshold).sum())
+    na, nb = len(ra), len(rb)
+    table = [[ka, na - ka], [kb, nb - kb]]
+    p_more = float(fisher_exact(table, alternative="greater").pvalue)
+    p_less = float(fisher_exact(table, alternative="less").pvalue)
+    least = float(fisher_exact([[na, 0], [0, nb]], alternative="greater").pvalue)
+    base = kb / nb
+    power = fisher_power(min(1.0, base + LARGE_SHARE_SHIFT), base, na, nb, alpha)
+    if p_more < alpha:
+        verdict, why = HOLDS, ""
+    elif p_less < alpha:
+        verdict, why = CONTRADICTED, f"{b} reaches it in more runs"
+    else:
+        verdict = INCONCLUSIVE
+        why = (
+            f"underpowered: no outcome of this design reaches p < {alpha:g} (smallest {least:.3g})"
+            if least >= alpha
+            else f"underpowered: {power:.0%} power to find a share {LARGE_SHARE_SHIFT:.0%} "
+            f"above {b}'s {base:.0%}"
+            if power < ADEQUATE_POWER
+            else "the shares do not differ at this level"
+        )
+    return Check(
+        claim.id,
+        claim.source,
+        claim.text,
+        paper,
+        f"{a}: {ka} of {na} runs at >= {threshold:g}; {b}: {kb} of {nb}",
+        verdict,
+        "one-sided Fisher exact test",
+        p_more,
+        why=why,
+        smallest_p=least,
+        power=power,
+    )
 
 
 def _greater_during(
@@ -575,6 +658,7 @@ _TESTS = {
     "share_of_runs": _share_of_runs,
     "simpler": _simpler,
     "concentrated": _concentrated,
+    "more_often": _more_often,
 }
 
 

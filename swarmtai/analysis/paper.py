@@ -23,8 +23,11 @@ KIND_FIELDS = {
     "share_of_runs": ("threshold", "paper_share", "alpha"),
     "simpler": ("levels",),
     "concentrated": ("behaviour", "alpha"),
+    "more_often": ("threshold", "alpha"),
 }
 """The fields each kind of claim needs besides its methods."""
+QUANTITIES = ("highest", "qd_score", "coverage")
+"""What a two-sample claim compares per run (PaperClaim.quantity)."""
 MEASURES = (
     "initial_best_fitness",
     "initial_post_fitness",
@@ -103,6 +106,10 @@ class PaperClaim:
     reading: str = "best"
     """For ``simpler``: which individuals the least complex one is sought among (as the
     tables' ``reading``)."""
+    quantity: str = "highest"
+    """For ``greater`` and ``no_difference``: what is compared per run -- ``highest`` (its
+    highest post-evaluated fitness), ``qd_score`` or ``coverage`` (over the task's
+    quality-diversity grid, swarmtai.analysis.quality)."""
 
 
 @dataclass(frozen=True)
@@ -171,6 +178,11 @@ def _build(data: dict[str, Any], path: Path) -> Paper:
     if len(set(ids)) != len(ids):
         raise SwarmtaiError(f"{path.name}: duplicate ids")
     for claim in paper.claims:
+        if claim.quantity not in QUANTITIES:
+            raise SwarmtaiError(
+                f"{path.name}: {claim.id} has quantity {claim.quantity!r} (known: "
+                f"{', '.join(QUANTITIES)})"
+            )
         if claim.kind not in KIND_FIELDS:
             raise SwarmtaiError(f"{path.name}: {claim.id} has unknown kind {claim.kind!r}")
         lacking = [f for f in KIND_FIELDS[claim.kind] if getattr(claim, f) in (None, ())]

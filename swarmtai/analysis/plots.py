@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -104,23 +105,47 @@ def exploration_map(
 ):
     """A 2-D histogram of the explored behaviour space, log-scaled counts (paper Fig. 8). Maps
     drawn with one ``peak`` (the largest count over all of them) share one colour scale."""
+    top = float(counts.max()) if peak is None else float(peak)
+    values = np.log10(1.0 + counts.T)
+    shading = {"cmap": "Greys", "vmin": 0.0, "vmax": max(np.log10(1.0 + top), 1e-9)}
+    labels = (xlabel, ylabel, title or "Explored behaviour space", "log10(1 + individuals)")
+    return _grid_figure(x_edges, y_edges, values, shading, *labels)
+
+
+def _grid_figure(
+    x_edges: npt.NDArray[np.float64],
+    y_edges: npt.NDArray[np.float64],
+    values: Any,
+    shading: dict[str, Any],
+    xlabel: str,
+    ylabel: str,
+    title: str,
+    bar: str,
+):
+    """A grid of ``values`` (indexed [y, x]) over the edges, with its colour bar."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(4.8, 4.0))
-    top = float(counts.max()) if peak is None else float(peak)
-    image = ax.pcolormesh(
-        x_edges,
-        y_edges,
-        np.log10(1.0 + counts.T),
-        cmap="Greys",
-        vmin=0.0,
-        vmax=max(np.log10(1.0 + top), 1e-9),
-    )
-    fig.colorbar(image, ax=ax, label="log10(1 + individuals)")
+    image = ax.pcolormesh(x_edges, y_edges, values, **shading)
+    fig.colorbar(image, ax=ax, label=bar)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    ax.set_title(title or "Explored behaviour space")
+    ax.set_title(title)
     fig.tight_layout()
     return fig
+
+
+def elite_map(
+    grid: npt.NDArray[np.float64],
+    title: str = "",
+    xlabel: str = "survivors / N",
+    ylabel: str = "mean energy / Emax",
+):
+    """The best fitness found in each cell of a grid over [0, 1]^2 (indexed [x-bin, y-bin];
+    empty cells blank), on the fitness scale 0-1 for every method (a MAP-Elites heat map)."""
+    edges = np.linspace(0.0, 1.0, grid.shape[0] + 1)
+    shading = {"cmap": "viridis", "vmin": 0.0, "vmax": 1.0}
+    labels = (xlabel, ylabel, title or "Best fitness per cell", "best fitness in the cell")
+    return _grid_figure(edges, edges, np.ma.masked_invalid(grid.T), shading, *labels)
 
 
 COMPONENTS = {

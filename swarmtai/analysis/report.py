@@ -12,6 +12,9 @@ Writes, per task found under RUNS_DIR (finished runs only; unfinished ones are l
   method's behaviours, each method's share of individuals per neuron on one shading scale;
 - ``TASK-exploration-METHOD.png`` -- the explored space of the task's ``exploration``
   behaviour (sharing: b_simple, Fig. 8, 10);
+- ``TASK-elites-METHOD.png`` and ``TASK-qd.csv`` -- each method's best fitness per cell of a
+  10 x 10 grid over the same behaviour, and its QD-score and coverage (quality diversity,
+  swarmtai.analysis.quality);
 - ``TASK-highest.csv``, ``TASK-runs.csv`` (every run: seed, highest fitness, first generation at
   each level), ``TASK-mann-whitney.csv``, ``TASK-complexity.csv`` (Tables 2-3 over each
   generation's best individual, with our first-reach generation), ``TASK-complexity-all.csv``
@@ -53,6 +56,7 @@ from swarmtai.analysis.fitness import (
     per_generation_tests,
 )
 from swarmtai.analysis.paper import paper_levels
+from swarmtai.analysis.quality import BINS, QualityDiversity, method_measures
 from swarmtai.analysis.som import pooled_behaviours, train_map
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
@@ -230,6 +234,50 @@ def _complexity_table(
 DEFAULT_LEVELS = (0.2, 0.4, 0.6, 0.8)
 """Fitness levels of the per-run table for a task that names none (each task's ``run_levels``:
 Table 2's and Table 3's)."""
+
+
+def _quality_diversity(
+    groups: dict[str, list[Any]],
+    task: str,
+    explored: tuple[str, str, str],
+    tables: dict[str, list[list[Any]]],
+    titles: dict[str, str],
+    figures: dict[str, tuple[Callable[[], Any], str]],
+) -> None:
+    """The ``qd`` table (each method's QD-score and coverage over the task's exploration grid:
+    the median of its runs and its runs pooled) and each method's heat map of the best fitness
+    per cell (swarmtai.analysis.quality)."""
+    from swarmtai.analysis import plots
+
+    name, across, up = explored
+    header = ["method", "runs", "QD-score (median)", "coverage (median)"]
+    rows: list[list[Any]] = [[*header, "QD-score (pooled)", "coverage (pooled)"]]
+    for method, members in groups.items():
+        measures, grid = method_measures(members, name)
+        pooled = QualityDiversity.of(grid)
+        rows.append(
+            [
+                method,
+                len(members),
+                float(np.median([m.qd_score for m in measures])),
+                float(np.median([m.coverage for m in measures])),
+                pooled.qd_score,
+                pooled.coverage,
+            ]
+        )
+        figures[f"{task}-elites-{method}.png"] = (
+            partial(
+                plots.elite_map, grid, f"Best fitness per cell, b_{name}: {method}", across, up
+            ),
+            f"The best fitness {method} found in each cell of a {BINS} x {BINS} grid over "
+            f"b_{name} ({across} across, {up} up), every evaluated individual of every run "
+            "counted (fitness in evolution; blank: never reached): the grid the QD-score sums.",
+        )
+    tables["qd"] = rows
+    titles["qd"] = (
+        f"Quality diversity over b_{name} ({BINS} x {BINS} cells): QD-score (sum of each cell's "
+        "best fitness) and coverage (share of cells reached)"
+    )
 
 
 def run_rows(runs: RunSet, task: str) -> list[list[Any]]:
@@ -477,6 +525,8 @@ def _write_report_files(
                     f"{up} up; paper Fig. 8 and 10), log-scaled counts on one scale for every "
                     "method: a wider grey area is a wider exploration.",
                 )
+        if explored is not None:
+            _quality_diversity(groups, task, explored, tables, titles, figures)
         for filename, (draw, caption) in figures.items():
             _save(draw(), out / filename)
             written.append(out / filename)

@@ -25,6 +25,7 @@ from swarmtai.neat.reproduction import (
     age_factor,
     allocate_offspring,
     breed_species,
+    offspring_of,
     shared_scores,
     shifted_scores,
 )
@@ -144,6 +145,17 @@ class Population:
         self.genomes = children
         self.generation = gen + 1
         return report
+
+    def breed_from(self, parents: Sequence[Genome], fitness: Sequence[float]) -> None:
+        """Replace the generation by ``population`` children of ``parents`` (drawn uniformly,
+        :func:`~swarmtai.neat.reproduction.offspring_of`), with the population's generator and
+        innovation numbers: the next generation of a search that selects its own parents
+        (MAP-Elites). Species are not formed."""
+        self.tracker.new_generation()
+        self.genomes = offspring_of(
+            parents, fitness, self.config.population, self.rng, self.config, self.tracker
+        )
+        self.generation += 1
 
     # ---- serialisation -------------------------------------------------------------------
 

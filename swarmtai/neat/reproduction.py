@@ -91,14 +91,54 @@ def breed_species(
     pool = ranked[: max(1, int(np.ceil(cfg.survival_threshold * len(ranked))))]
     while len(children) < count:
         first = tournament(pool, scores, rng, cfg.tournament_size)
+        second = None
         if len(pool) > 1 and rng.random() < cfg.crossover_fraction:
             second = tournament(pool, scores, rng, cfg.tournament_size)
-            if scores[second] > scores[first]:
-                first, second = second, first
-            child = crossover(genomes[first], genomes[second], rng, cfg)
-            if cfg.mutate_crossover_children:
-                child = mutate(child, rng, cfg, tracker)
-            children.append(child)
-        else:
-            children.append(mutate(genomes[first], rng, cfg, tracker))
+        children.append(child_of(genomes, scores, first, second, rng, cfg, tracker))
+    return children
+
+
+def child_of(
+    genomes: Sequence[Genome],
+    scores: Sequence[float] | npt.NDArray[np.float64],
+    first: int,
+    second: int | None,
+    rng: np.random.Generator,
+    cfg: NeatConfig,
+    tracker: InnovationTracker,
+) -> Genome:
+    """One child: the crossover of parents ``first`` and ``second`` (the higher-scoring as the
+    fitter, ties to ``first``), mutated too with ``mutate_crossover_children``; a mutated copy of
+    ``first`` when there is no ``second``."""
+    if second is None:
+        return mutate(genomes[first], rng, cfg, tracker)
+    if scores[second] > scores[first]:
+        first, second = second, first
+    child = crossover(genomes[first], genomes[second], rng, cfg)
+    if cfg.mutate_crossover_children:
+        child = mutate(child, rng, cfg, tracker)
+    return child
+
+
+def offspring_of(
+    parents: Sequence[Genome],
+    fitness: Sequence[float],
+    count: int,
+    rng: np.random.Generator,
+    cfg: NeatConfig,
+    tracker: InnovationTracker,
+) -> list[Genome]:
+    """``count`` children of ``parents`` drawn uniformly, with NEAT's operators: each a
+    crossover of two drawn parents (the fitter as the first, ties to the first drawn) with
+    probability ``crossover_fraction``, then mutated with ``mutate_crossover_children``, and a
+    mutated copy otherwise -- :func:`breed_species`' variation without its selection (MAP-Elites,
+    Mouret & Clune 2015: parents drawn uniformly from the grid's elites)."""
+    if not parents:
+        raise ValueError("offspring need at least one parent")
+    children = []
+    for _ in range(count):
+        first, second = int(rng.integers(len(parents))), None
+        if len(parents) > 1 and rng.random() < cfg.crossover_fraction:
+            second = int(rng.integers(len(parents)))
+        children.append(child_of(parents, fitness, first, second, rng, cfg, tracker))
     return children

@@ -1,10 +1,13 @@
-"""Novelty search and the scoring modes (paper §2.3, §3.2, §5; docs/evolution.md).
+"""Novelty search and the search strategies (paper §2.3, §3.2, §5; docs/evolution.md).
 
 - :mod:`~swarmtai.search.novelty` -- k-NN sparseness and the archive;
-- :mod:`~swarmtai.search.scoring` -- fitness, random, novelty, PMCNS, scalarization.
+- :mod:`~swarmtai.search.weighting` -- weighted and scaled behaviour components (§6.1);
+- :mod:`~swarmtai.search.schedule` -- scalarization's rho over a run (§6.1);
+- :mod:`~swarmtai.search.strategies` -- the registry of strategies: fitness, random, novelty,
+  PMCNS, scalarization.
 """
 
 from swarmtai.search.novelty import Archive, novelty
-from swarmtai.search.scoring import MODES, NOVELTY_MODES, Scorer, minimal_criterion
+from swarmtai.search.strategies import STRATEGIES, Strategy, get_strategy
 
-__all__ = ["MODES", "NOVELTY_MODES", "Archive", "Scorer", "minimal_criterion", "novelty"]
+__all__ = ["STRATEGIES", "Archive", "Strategy", "get_strategy", "novelty"]

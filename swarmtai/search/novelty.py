@@ -19,6 +19,7 @@ or sparse counts alike.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,7 +27,15 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.behaviours.base import Behaviour
-from swarmtai.behaviours.values import SparseCounts, Values, concat, n_rows, take
+from swarmtai.behaviours.values import (
+    SparseCounts,
+    Values,
+    concat,
+    from_arrays,
+    n_rows,
+    take,
+    to_arrays,
+)
 
 BRUTE_FROM_DIMENSION = 20
 
@@ -111,6 +120,32 @@ def measure_novelty(
     return novelty_from_distances(measure.distances(population, points, options), k)
 
 
+def neighbour_distances(
+    measure: Behaviour,
+    options: Any,
+    population: Values,
+    archive: Values,
+    factors: npt.NDArray[np.float64] | None = None,
+) -> npt.NDArray[np.float64]:
+    """(P, P + A) every distance from the P individuals to the population (its first P
+    columns, each individual's own distance infinite) and the archive, under ``measure``'s
+    distance (Euclidean for the paper's characterisations, on components weighted by
+    ``factors``), computed exactly: what local competition needs, which neighbours they are."""
+    from scipy.spatial.distance import cdist
+
+    if not isinstance(population, SparseCounts) and factors is not None:
+        population = np.asarray(population) * factors
+        archive = np.asarray(archive).reshape(-1, population.shape[1]) * factors
+    points = concat(population, archive) if n_rows(archive) else population
+    if getattr(measure, "euclidean", False):
+        d = cdist(np.asarray(population, np.float64), np.asarray(points, np.float64))
+    else:
+        d = np.array(measure.distances(population, points, options), np.float64)
+    p = d.shape[0]
+    d[np.arange(p), np.arange(p)] = np.inf
+    return d
+
+
 def empty_like(values: Values) -> Values:
     """No rows, of the form of ``values``."""
     if isinstance(values, SparseCounts):
@@ -120,12 +155,14 @@ def empty_like(values: Values) -> Values:
 
 @dataclass
 class Archive:
-    """The novelty archive: behaviours (vectors, or sparse counts) and the generation each
-    entered."""
+    """The novelty archive: behaviours (vectors, or sparse counts), the generation each entered,
+    and, for a strategy that needs it (NSLC's local competition), each entry's fitness."""
 
     dimension: int
     behaviours: Values = field(default=None)  # type: ignore[assignment]
     generations: npt.NDArray[np.int64] = field(default=None)  # type: ignore[arg-type]
+    fitness: npt.NDArray[np.float64] | None = None
+    """(A,) the fitness each entry had when it was evaluated (None: not kept)."""
 
     def __post_init__(self) -> None:
         if self.behaviours is None:
@@ -134,10 +171,12 @@ class Archive:
             self.generations = np.zeros(0, np.int64)
 
     @classmethod
-    def like(cls, values: Values) -> Archive:
-        """An empty archive for behaviours of the form of ``values``."""
+    def like(cls, values: Values, *, keeps_fitness: bool = False) -> Archive:
+        """An empty archive for behaviours of the form of ``values`` (keeping each entry's
+        fitness if ``keeps_fitness``)."""
         dimension = 0 if isinstance(values, SparseCounts) else int(np.asarray(values).shape[1])
-        return cls(dimension, empty_like(values))
+        fitness = np.zeros(0, np.float64) if keeps_fitness else None
+        return cls(dimension, empty_like(values), fitness=fitness)
 
     def __len__(self) -> int:
         return n_rows(self.behaviours)
@@ -148,17 +187,44 @@ class Archive:
         generation: int,
         probability: float,
         rng: np.random.Generator,
+        fitness: npt.NDArray[np.float64] | None = None,
     ) -> int:
-        """Add each behaviour with ``probability`` (one draw per individual, in order); return
-        how many joined."""
+        """Add each behaviour with ``probability`` (one draw per individual, in order), with its
+        ``fitness`` if the archive keeps it; return how many joined."""
         chosen = np.asarray(rng.random(n_rows(behaviours)) < probability, bool)
         self.behaviours = concat(self.behaviours, take(behaviours, chosen))
         self.generations = np.concatenate(
             [self.generations, np.full(int(chosen.sum()), generation, np.int64)]
         )
+        if self.fitness is not None:
+            if fitness is None:
+                raise ValueError("this archive keeps each entry's fitness")
+            self.fitness = np.concatenate([self.fitness, np.asarray(fitness, np.float64)[chosen]])
         return int(chosen.sum())
 
     def truncate(self, size: int) -> None:
         """Keep the first ``size`` entries (used when resuming from a checkpoint)."""
         self.behaviours = take(self.behaviours, np.arange(len(self)) < size)
         self.generations = self.generations[:size]
+        if self.fitness is not None:
+            self.fitness = self.fitness[:size]
+
+    def to_arrays(self) -> dict[str, npt.NDArray[Any]]:
+        """The arrays of ``archive.npz``: ``behaviours`` (or its sparse parts), ``generation``,
+        and ``fitness`` where it is kept."""
+        out = {**to_arrays(self.behaviours, "behaviours"), "generation": self.generations}
+        if self.fitness is not None:
+            out["fitness"] = self.fitness
+        return out
+
+    @classmethod
+    def from_arrays(cls, stored: Mapping[str, npt.NDArray[Any]]) -> Archive:
+        """The archive of :meth:`to_arrays`' arrays (as ``archive.npz`` holds them)."""
+        rows = from_arrays(stored, "behaviours")
+        if rows is None:
+            raise ValueError("no behaviours in the archive's arrays")
+        archive = cls.like(rows)
+        archive.behaviours, archive.generations = rows, stored["generation"]
+        if "fitness" in stored:
+            archive.fitness = np.asarray(stored["fitness"], np.float64)
+        return archive

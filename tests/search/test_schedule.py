@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from swarmtai.search.schedule import RhoSchedule
-from swarmtai.search.scoring import Scorer
+from tests.search.helpers import make, score
 
 
 def test_constant_and_linear_by_hand() -> None:
@@ -46,15 +46,24 @@ def test_adaptive_state_restores_exactly() -> None:
 
 
 def test_the_scorer_uses_rho_before_it_sees_the_generation() -> None:
-    schedule = RhoSchedule("adaptive", rho=0.75, rho_start=1.0, rho_end=0.5, step=0.25)
-    scorer = Scorer("scalarization", k=1, archive_probability=0.0, schedule=schedule)
+    scorer = make(
+        "scalarization",
+        k=1,
+        archive_probability=0.0,
+        rho_schedule="adaptive",
+        rho=0.75,
+        rho_start=1.0,
+        rho_end=0.5,
+        rho_step=0.25,
+    )
     behaviours = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]])
     rng = np.random.default_rng(0)
     # generation 0: rho 0.75; fitness min-max (0, 0.5, 1), novelty (1, 1, 2) -> (0, 0, 1)
-    first = scorer.score(np.array([0.0, 0.5, 1.0]), behaviours, 0, rng)
+    first = score(scorer, np.array([0.0, 0.5, 1.0]), behaviours, 0, rng)
     assert first.tolist() == pytest.approx([0.0, 0.125, 1.0])
     # generation 1 improves on 1.0: its own rho is still 0.75, the next one's 0.5
-    second = scorer.score(np.array([0.0, 0.5, 2.0]), behaviours, 1, rng)
+    second = score(scorer, np.array([0.0, 0.5, 2.0]), behaviours, 1, rng)
     assert second.tolist() == pytest.approx([0.0, 0.0625, 1.0])
     assert scorer.rho_of(2) == pytest.approx(0.5)
-    assert scorer.state()["schedule"] == {"rho": 0.5, "best": 2.0, "stalled": 0}
+    assert scorer.state() == {"rho": 0.5, "best": 2.0, "stalled": 0}
+    assert scorer.record() == {"mc": None, "rho": 0.75}

@@ -1,4 +1,5 @@
-"""Novelty, PMCNS and scalarization with hand-computed values (paper Eq. 1, 9-12)."""
+"""Novelty, PMCNS and scalarization with hand-computed values (paper Eq. 1, 9-12), through the
+strategies a run builds."""
 
 from __future__ import annotations
 
@@ -6,13 +7,9 @@ import numpy as np
 import pytest
 
 from swarmtai.search.novelty import Archive, novelty
-from swarmtai.search.scoring import (
-    Scorer,
-    min_max,
-    minimal_criterion,
-    pmcns_scores,
-    scalarization_scores,
-)
+from swarmtai.search.strategies.pmcns import minimal_criterion, pmcns_scores
+from swarmtai.search.strategies.scalarization import min_max, scalarization_scores
+from tests.search.helpers import make, score
 
 LINE = np.array([[0.0], [1.0], [2.0], [3.0], [4.0]])
 
@@ -50,7 +47,7 @@ def test_tree_and_brute_force_agree_in_high_dimensions() -> None:
 def test_minimal_criterion_sequence() -> None:
     """mc_g = mc_{g-1} + max(0, (v_g - mc_{g-1}) S), P = 0.5, S = 0.25, mc_0 = 0 (Eq. 9):
     medians 3 -> 0.75; 2 -> 0.75 + 1.25/4 = 1.0625; 0.5 (below) -> unchanged."""
-    scorer = Scorer("pmcns", k=1, archive_probability=0.0)
+    scorer = make("pmcns", k=1, archive_probability=0.0)
     rng = np.random.default_rng(0)
     behaviours = np.zeros((5, 2))
     fits = [
@@ -62,7 +59,7 @@ def test_minimal_criterion_sequence() -> None:
     expected = [0.0, 0.75, 1.0625, 1.0625]
     for g, (fit, mc) in enumerate(zip(fits, expected, strict=True)):
         behaviours = np.arange(10.0).reshape(5, 2) * (g + 1)
-        scores = scorer.score(fit, behaviours, g, rng)
+        scores = score(scorer, fit, behaviours, g, rng)
         assert scorer.mc == pytest.approx(mc)
         assert np.all((scores == 0) == (fit < mc))
     assert minimal_criterion(0.0, np.array([1.0, 2.0, 3.0]), 0.5, 1.0) == 2.0
@@ -96,66 +93,71 @@ def test_archive_additions() -> None:
 
 
 def test_novelty_mode_uses_the_archive_of_earlier_generations() -> None:
-    scorer = Scorer("novelty", k=1, archive_probability=1.0)
+    scorer = make("novelty", k=1, archive_probability=1.0)
     rng = np.random.default_rng(0)
-    first = scorer.score(np.zeros(2), np.array([[0.0], [10.0]]), 0, rng)
+    first = score(scorer, np.zeros(2), np.array([[0.0], [10.0]]), 0, rng)
     assert first.tolist() == [10.0, 10.0]
-    second = scorer.score(np.zeros(2), np.array([[1.0], [9.0]]), 1, rng)
+    second = score(scorer, np.zeros(2), np.array([[1.0], [9.0]]), 1, rng)
     assert second.tolist() == [1.0, 1.0]  # nearest are the archived 0 and 10
     assert len(scorer.archive) == 4
 
 
 def test_fitness_and_random_modes() -> None:
     fit = np.array([0.3, 0.1])
-    assert Scorer("fitness").score(fit, np.zeros((2, 1)), 0, np.random.default_rng(0)).tolist() == [
+    assert score(make("fitness"), fit, np.zeros((2, 1)), 0, np.random.default_rng(0)).tolist() == [
         0.3,
         0.1,
     ]
-    rand = Scorer("random").score(fit, np.zeros((2, 1)), 0, np.random.default_rng(0))
+    rand = score(make("random"), fit, np.zeros((2, 1)), 0, np.random.default_rng(0))
     assert rand.tolist() == np.random.default_rng(0).random(2).tolist()
 
 
-def test_a_scorer_from_config_takes_every_search_value() -> None:
+def test_a_strategy_from_config_takes_every_search_value() -> None:
     from swarmtai.config import build_config
 
     search = build_config("sharing-pmcns", ["search.k=7", "search.rho=0.3"]).search
-    scorer = Scorer.from_config(search)
-    assert (scorer.mode, scorer.k, scorer.rho) == ("pmcns", 7, 0.3)
-    assert (scorer.percentile, scorer.smoothing) == (
+    strategy = search.strategy(400)
+    assert strategy.name == "pmcns"
+    assert (strategy.context.k, search.rho) == (7, 0.3)
+    assert (strategy.options.pmcns_percentile, strategy.options.pmcns_smoothing) == (
         search.pmcns_percentile,
         search.pmcns_smoothing,
     )
-    assert (scorer.archive_probability, scorer.knn) == (search.archive_probability, search.knn)
-    assert (scorer.archive, scorer.mc) == (None, 0.0)
+    c = strategy.context
+    assert (c.archive_probability, c.knn) == (search.archive_probability, "auto")
+    assert c.generations == 400
+    assert (strategy.archive, strategy.mc) == (None, 0.0)
+    assert strategy.record() == {"mc": 0.0, "rho": None}
 
 
-def test_a_restored_scorer_scores_as_the_one_it_was_saved_from() -> None:
-    """A checkpoint keeps the criterion and the archive's length; the stored archive may hold
-    rows of a later, discarded generation, which the restore drops."""
+def test_a_restored_strategy_scores_as_the_one_it_was_saved_from() -> None:
+    """A checkpoint keeps the criterion (the archive's length is the run's); the stored archive
+    may hold rows of a later, discarded generation, which the run drops before the restore."""
     rng = np.random.default_rng(4)
-    scorer = Scorer("pmcns", k=2, archive_probability=0.5)
+    scorer = make("pmcns", k=2, archive_probability=0.5)
     for g in range(3):
-        scorer.score(rng.random(6), rng.random((6, 2)), g, rng)
+        score(scorer, rng.random(6), rng.random((6, 2)), g, rng)
     state = scorer.state()
-    assert state == {"mc": scorer.mc, "archive_size": len(scorer.archive), "schedule": None}
+    assert state == {"mc": scorer.mc}
     assert state["mc"] > 0.0
-    assert state["archive_size"] > 0
+    assert len(scorer.archive) > 0
     saved = Archive(2, scorer.archive.behaviours.copy(), scorer.archive.generations.copy())
     stale = Archive(2, saved.behaviours.copy(), saved.generations.copy())
     stale.add(np.full((4, 2), 9.0), 3, 1.0, rng)  # a discarded generation's rows
-    restored = Scorer("pmcns", k=2, archive_probability=0.5)
+    stale.truncate(len(saved))
+    restored = make("pmcns", k=2, archive_probability=0.5)
     restored.restore(state, stale)
-    assert len(restored.archive) == state["archive_size"]
     assert np.array_equal(restored.archive.behaviours, saved.behaviours)
     fitness, behaviours = rng.random(6), rng.random((6, 2))
-    a = scorer.score(fitness, behaviours, 3, np.random.default_rng(9))
-    b = restored.score(fitness, behaviours, 3, np.random.default_rng(9))
+    a = score(scorer, fitness, behaviours, 3, np.random.default_rng(9))
+    b = score(restored, fitness, behaviours, 3, np.random.default_rng(9))
     assert np.array_equal(a, b)
     assert restored.mc == scorer.mc
 
 
-def test_restoring_without_an_archive() -> None:
-    scorer = Scorer("fitness")
-    scorer.restore({"mc": 0.25, "archive_size": 0}, None)
-    assert (scorer.mc, scorer.archive) == (0.25, None)
-    assert scorer.state() == {"mc": 0.25, "archive_size": 0, "schedule": None}
+def test_strategies_without_state_keep_nothing() -> None:
+    for mode in ("fitness", "random", "novelty"):
+        strategy = make(mode)
+        strategy.restore({}, None)
+        assert (strategy.state(), strategy.archive) == ({}, None)
+        assert strategy.record() == {"mc": None, "rho": None}

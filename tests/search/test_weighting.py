@@ -7,8 +7,8 @@ import pytest
 
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.search.novelty import measure_novelty
-from swarmtai.search.scoring import Scorer
 from swarmtai.search.weighting import component_weights, spread_scale
+from tests.search.helpers import make, score
 
 
 def test_spread_scale_by_hand() -> None:
@@ -47,13 +47,7 @@ def test_scaled_scorer_rescales_an_easy_component() -> None:
     population = np.array([[0.0, 0.0], [0.01, 0.0], [0.0, 1.0], [0.01, 1.0]])
     fitness = np.zeros(4)
     rng = np.random.default_rng(0)
-    plain = Scorer("novelty", k=1, archive_probability=0.0, measure=BEHAVIOURS["simple"])
-    scaled = Scorer(
-        "novelty",
-        k=1,
-        archive_probability=0.0,
-        measure=BEHAVIOURS["simple"],
-        scaling="archive-spread",
-    )
-    assert plain.score(fitness, population, 0, rng).tolist() == pytest.approx([0.01] * 4)
-    assert scaled.score(fitness, population, 0, rng).tolist() == pytest.approx([1.0] * 4)
+    plain = make("novelty", k=1, archive_probability=0.0)
+    scaled = make("novelty", k=1, archive_probability=0.0, behaviour_scaling="archive-spread")
+    assert score(plain, fitness, population, 0, rng).tolist() == pytest.approx([0.01] * 4)
+    assert score(scaled, fitness, population, 0, rng).tolist() == pytest.approx([1.0] * 4)
