@@ -298,8 +298,9 @@ def reproduce(
 ) -> dict[str, Any]:
     """Run (or continue) ``study`` into ``out/runs`` and write ``out/report``; return the sweep's
     rows, the files written and the verdict counts. With ``compact`` every run is packed
-    (:mod:`swarmtai.compact`) when the sweep ends, and when it is stopped: a study folder small
-    enough to commit, which the same call continues anywhere. With ``report_only`` nothing is
+    (:mod:`swarmtai.compact`) as soon as it finishes, and the rest when the sweep ends or is
+    stopped: a study folder small enough to commit, which the same call continues anywhere; a
+    machine lost mid-study costs at most its runs in progress. With ``report_only`` nothing is
     run: the report and the comparison are written from the runs as they stand (the unfinished
     ones named and left out)."""
     from swarmtai.analysis.collection import RunSet, load_tasks
@@ -342,6 +343,7 @@ def reproduce(
                 resources=resources or Resources(),
                 progress_stream=progress_stream,
                 progress_every=progress_every,
+                on_ended=(lambda run: pack_ended(run, progress_stream)) if compact else None,
             )
         finally:  # stopped too: what the stop kept is packed
             if compact and runs_dir.is_dir():
@@ -365,6 +367,23 @@ def reproduce(
         "verdicts": {k: verdict_counts(v) for k, v in checks.items()},
         "all": verdict_counts(everything),
     }
+
+
+def pack_ended(run: Path, stream: TextIO | None) -> None:
+    """Pack a run the moment its sweep worker returns, so that a finished run is in its
+    committable form even if the study is then cut off without a chance to pack (a machine
+    shut down, a session's end). A run that cannot be packed now is left loose and named: the
+    study's closing :func:`pack_study` tries it again."""
+    from swarmtai.compact import pack_run
+    from swarmtai.packed import is_packed
+
+    try:
+        if not is_packed(run):
+            pack_run(run, wait=30.0)
+    except SwarmtaiError as exc:
+        if stream is not None:
+            stream.write(f"{run.name} left unpacked for now: {exc}\n")
+            stream.flush()
 
 
 def pack_study(runs_dir: Path) -> int:

@@ -16,7 +16,7 @@ import signal
 import sys
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
@@ -230,12 +230,14 @@ def sweep(
     resources: Resources = Resources(),
     progress_stream: TextIO | None = None,
     progress_every: float = 30.0,
+    on_ended: Callable[[Path], None] | None = None,
 ) -> list[dict[str, Any]]:
     """Fan the runs out as Ray tasks and wait for all of them; return one row per run: every
     preset with every seed, seed-major, or the (preset, seed) runs of ``order`` in its order
     (``presets`` and ``seeds`` are then ignored). While they run, a progress line
     (:mod:`swarmtai.progress`) goes to ``progress_stream`` every ``progress_every`` seconds and
-    whenever a run ends."""
+    whenever a run ends. ``on_ended`` is called on the driver with each run's folder as soon as
+    its worker returns (its lock released), before the sweep waits for the next one."""
     from swarmtai.config import build_config
 
     try:
@@ -304,7 +306,7 @@ def sweep(
                 startup=STARTUP_SECONDS,  # each run's imports and compiling, for the ETA
                 slots=max(1, min(slots, sum(state != "done" for state in states))),
             )
-            rows = _wait(ray, futures, board, progress, progress_stream, progress_every)
+            rows = _wait(ray, futures, board, progress, progress_stream, progress_every, on_ended)
         except KeyboardInterrupt:
             signals.caught = signals.caught or signal.SIGINT
         except ray.exceptions.RayError as exc:
@@ -504,8 +506,10 @@ def _wait(
     progress: SweepProgress,
     stream: TextIO | None,
     every: float,
+    on_ended: Callable[[Path], None] | None = None,
 ) -> list[dict[str, Any]]:
-    """Collect the runs' rows as they end, printing the progress line on the way."""
+    """Collect the runs' rows as they end, printing the progress line on the way and handing
+    each ended run's folder to ``on_ended``."""
     rows: list[dict[str, Any]] = []
     pending = list(futures)
     last = time.monotonic()
@@ -521,6 +525,8 @@ def _wait(
         for future in ready:
             row = ray.get(future)
             rows.append(row)
+            if on_ended is not None:
+                on_ended(Path(row["run_dir"]))
             progress.finish(Path(row["run_dir"]).name, row["generations"] - 1, row["best_so_far"])
             if stream is not None and row["status"] != "skipped (complete)":
                 ended = True

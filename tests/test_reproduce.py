@@ -214,3 +214,39 @@ def test_a_compact_study_stopped_copied_and_finished_elsewhere_ends_as_one_never
         assert contents(moved / "runs" / name) == contents(tmp_path / "whole" / "runs" / name)
         assert load_run(moved / "runs" / name).packed
     assert (moved / "report" / "paper-comparison.md").is_file()
+
+
+def test_a_compact_study_packs_each_run_the_moment_it_finishes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A machine can go without a SIGTERM: each finished run is packed as its worker returns,
+    not only by the study's closing pass (disabled here, so only the per-run packing counts)."""
+    import swarmtai.reproduce as reproduce_module
+    from swarmtai.runs import load_run
+
+    closing: list[Path] = []
+    monkeypatch.setattr(reproduce_module, "pack_study", lambda runs: closing.append(runs) or 0)
+    study = Study("tiny", "two smoke runs", ("tiny-sharing",), 2, ("run.generations=2",))
+    stream = io.StringIO()
+    reproduce(study, tmp_path / "study", command="test", compact=True, progress_stream=stream)
+    assert closing == [tmp_path / "study" / "runs"]  # the closing pass was the stand-in
+    for seed in (0, 1):
+        run = tmp_path / "study" / "runs" / f"tiny-sharing-s{seed}"
+        loaded = load_run(run)
+        assert loaded.packed
+        assert loaded.finished
+        assert not (run / "checkpoint.json").exists()
+    assert "left unpacked" not in stream.getvalue()
+
+
+def test_a_run_that_cannot_be_packed_when_it_ends_is_named_and_left_for_later(
+    tmp_path: Path,
+) -> None:
+    from swarmtai.reproduce import pack_ended
+
+    (tmp_path / "not-a-run").mkdir()
+    (tmp_path / "not-a-run" / "notes.txt").write_text("mine\n")
+    stream = io.StringIO()
+    pack_ended(tmp_path / "not-a-run", stream)  # no exception: the study goes on
+    assert stream.getvalue().startswith("not-a-run left unpacked for now: ")
+    assert (tmp_path / "not-a-run" / "notes.txt").read_text() == "mine\n"
