@@ -76,6 +76,17 @@ def _records(run_dir: Path) -> list[str]:
     return path.read_text().splitlines() if path.is_file() else []
 
 
+def _durable(run_dir: Path) -> list[str]:
+    """The records a kill cannot take back: those up to the checkpoint's generation, read
+    first (a generation's record is written before its checkpoint, so one written but not yet
+    checkpointed is rightly computed again after a kill; under load that window is wide)."""
+    try:
+        last = json.loads((run_dir / "checkpoint.json").read_text())["generation"]
+    except (OSError, ValueError, KeyError):
+        return []
+    return _records(run_dir)[: last + 1]
+
+
 def _holder(run_dir: Path) -> int | None:
     """The PID in the run's lock file (the process that runs it), if any."""
     try:
@@ -122,7 +133,7 @@ def test_a_sweep_survives_losing_a_node(cluster, tmp_path: Path) -> None:
     deadline = time.monotonic() + 240
     while victim is None and time.monotonic() < deadline and sweep.poll() is None:
         for run_dir in sorted(out.glob("tiny-sharing-s*")):
-            records = _records(run_dir)
+            records = _durable(run_dir)
             if _holder(run_dir) in node_pids() and 3 <= len(records) < GENERATIONS - 5:
                 victim, before = run_dir, records
                 _kill_tree(node)  # the second node dies, half-way through this run
