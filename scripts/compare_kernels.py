@@ -122,9 +122,9 @@ def main() -> None:
     from swarmtai.bench import cases
     from swarmtai.neat.genome import fully_connected
     from swarmtai.neat.phenotype import compile_genome
-    from swarmtai.sim.params import SimParams
     from swarmtai.tasks import get_task
     from swarmtai.tasks.placement import random_poses
+    from swarmtai.world.params import SimParams
 
     builds = [load_build(root.resolve(), i) for i, root in enumerate(args.roots)]
     print("build:", " | ".join(str(r) for r in args.roots))

@@ -31,7 +31,7 @@ import json
 import numpy as np
 
 from swarmtai.neat.genome import ConnectionGene, Genome, NodeGene, io_nodes, make_genome
-from swarmtai.sim.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
+from swarmtai.world.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
 
 N_IN, N_OUT = 26, 3
 LEFT, RIGHT, STOP = N_IN, N_IN + 1, N_IN + 2
@@ -119,10 +119,10 @@ def handmade() -> Genome:
 
 def evaluate_handmade(genome: Genome, trials: int, seed: int, legacy: bool) -> dict:
     from swarmtai.evaluation import evaluate
-    from swarmtai.sim.params import LEGACY_STATION, SimParams
     from swarmtai.sim.taichi_sim import TaichiSimulator
     from swarmtai.tasks import get_task
     from swarmtai.tasks.placement import random_poses
+    from swarmtai.world.params import LEGACY_STATION, SimParams
 
     task = get_task("sharing")
     params = dataclasses.replace(SimParams(), **LEGACY_STATION) if legacy else SimParams()

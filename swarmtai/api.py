@@ -46,7 +46,7 @@ from swarmtai.behaviours.values import SparseCounts
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome, load_population, save_genome
 from swarmtai.observers import projection
-from swarmtai.runs import Run, load_run
+from swarmtai.runs.read import Run, load_run
 from swarmtai.tasks import TASKS, get_task
 
 __all__ = [
@@ -107,8 +107,8 @@ def evaluate(
     simulation's records (:class:`GenomeEvaluation`; ``.to_dict()`` is ``--json``'s object).
     """
     from swarmtai.assessment import evaluate_genome
-    from swarmtai.sim.params import SimParams
     from swarmtai.typed import section_from_dict
+    from swarmtai.world.params import SimParams
 
     if not isinstance(genome, Genome):
         genome = load_genome(genome)
@@ -150,7 +150,7 @@ def evolve(
     from swarmtai.errors import SwarmtaiError
     from swarmtai.evolve import evolve_run
     from swarmtai.observers import make_observers
-    from swarmtai.runs import new_run, resumed_run
+    from swarmtai.runs.lifecycle import new_run, resumed_run
     from swarmtai.sim import backend
 
     out = Path(out)

@@ -22,8 +22,8 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.neat.genome import Genome
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 MEASURES = ("task", "all")
 """Which behaviour measures an evaluation reports: the task's own, or every registered one."""

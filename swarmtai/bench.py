@@ -27,9 +27,9 @@ import numpy as np
 from swarmtai.neat.genome import Genome, fully_connected
 from swarmtai.neat.phenotype import compile_genome, flatten
 from swarmtai.sim import reference
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks import SCALING_TASK, TASKS, get_task
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import SimParams
 
 
 def _never_stop(genome: Genome) -> Genome:
@@ -157,7 +157,8 @@ def load_evolved(path: Path) -> list[Genome]:
     checkpoint)."""
     from swarmtai.errors import SwarmtaiError
     from swarmtai.neat.genome_json import genomes_from_list, load_population
-    from swarmtai.runs import is_run_dir, read_checkpoint
+    from swarmtai.runs.checkpoint import read_checkpoint
+    from swarmtai.runs.safety import is_run_dir
 
     if path.is_dir():
         checkpoint = read_checkpoint(path) if is_run_dir(path) else None
@@ -339,7 +340,7 @@ def bench_scaling(
         run_dir = Path(tmp) / "run"
         run_dir.mkdir()
         evolve(config, run_dir, arch=arch, observers=[RerunObserver(run_dir)])
-        from swarmtai.runs import read_records
+        from swarmtai.runs.read import read_records
 
         seconds = read_records(run_dir)[-1]["seconds"]
     total = seconds["total"]

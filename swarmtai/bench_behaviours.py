@@ -30,9 +30,9 @@ from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.values import concat, n_rows
 from swarmtai.neat.phenotype import compile_genome, flatten
 from swarmtai.search.novelty import measure_novelty
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks import TASKS, get_task
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import SimParams
 
 GENERIC = tuple(name for name, b in BEHAVIOURS.items() if b.tasks is None)
 """The measures of every task (the generic ones), compared with each task's

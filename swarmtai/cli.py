@@ -18,9 +18,9 @@ import numpy as np
 from swarmtai.errors import StoppedError, SwarmtaiError
 from swarmtai.reproduce import STUDIES
 from swarmtai.sim.backend import ARCHS
-from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.tasks import SCALING_TASK, TASKS
 from swarmtai.text import plural
+from swarmtai.world.layout import MAX_ROBOTS
 
 ARCH = click.option(
     "--arch",
@@ -204,7 +204,8 @@ def evolve(
 ) -> None:
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
     from swarmtai.config import run_config
-    from swarmtai.runs import new_run, resumed_run, run_dir_name
+    from swarmtai.runs.layout import run_dir_name
+    from swarmtai.runs.lifecycle import new_run, resumed_run
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
@@ -255,7 +256,7 @@ def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
     """Run or resume with the observers, turning Ctrl-C into a note on how to continue."""
     from swarmtai.evolve import evolve_run
     from swarmtai.observers import make_observers
-    from swarmtai.runs import read_checkpoint
+    from swarmtai.runs.checkpoint import read_checkpoint
 
     config, run_dir = run.config, run.run_dir
     observers = make_observers(config, run_dir, progress=not quiet)
@@ -329,10 +330,10 @@ def replay(
     from swarmtai.replay import REPLAY_TRACE_COPIES
     from swarmtai.replay import replay as run_replay
     from swarmtai.resources import check_batch
-    from swarmtai.runs import load_run
-    from swarmtai.sim.params import SimParams
+    from swarmtai.runs.read import load_run
     from swarmtai.tasks import check_genome, get_task
     from swarmtai.tasks.placement import random_poses
+    from swarmtai.world.params import SimParams
 
     if generation is not None and use_best:
         raise SwarmtaiError("give --generation G or --best, not both")
@@ -410,7 +411,7 @@ def pack(target: Path) -> None:
     """Pack a run directory, or every run below FOLDER, into the packed layout: what the
     report, the notebooks, replay --best and a resume need, in a few compressed files (scores
     and behaviours rounded to float32; docs/evolution.md, "Packed runs"). A resume unpacks it."""
-    from swarmtai.compact import pack_run, run_dirs_below
+    from swarmtai.runs.compact import pack_run, run_dirs_below
 
     runs = run_dirs_below(target)
     before = sum(p.stat().st_size for run in runs for p in run.rglob("*") if p.is_file())

@@ -5,7 +5,7 @@ A configuration has five sections:
 - ``run`` -- task, generations, trials, post-evaluation trials, seed;
 - ``neat`` -- :class:`swarmtai.neat.config.NeatConfig` (docs/evolution.md);
 - ``search`` -- the scoring mode and its parameters (docs/evolution.md);
-- ``sim`` -- :class:`swarmtai.sim.params.SimParams` (robots, sensors, energy; docs/model.md);
+- ``sim`` -- :class:`swarmtai.world.params.SimParams` (robots, sensors, energy; docs/model.md);
 - ``log`` -- rerun recording and progress output.
 
 Presets live in ``experiments.toml`` (see :func:`experiments_path`): each is a table with an
@@ -37,11 +37,11 @@ from swarmtai.search.strategies import (
     get_strategy,
 )
 from swarmtai.search.weighting import SCALINGS
-from swarmtai.sim.layout import MAX_ROBOTS
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks import TASKS
 from swarmtai.tasks.base import TRIAL_MEANS
 from swarmtai.typed import section_from_dict, section_to_dict
+from swarmtai.world.layout import MAX_ROBOTS
+from swarmtai.world.params import SimParams
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -17,10 +17,10 @@ import numpy.typing as npt
 
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.phenotype import Phenotype, compile_genome
-from swarmtai.sim.layout import WorldSpec
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
 from swarmtai.tasks.base import Task, combine_trials
+from swarmtai.world.layout import WorldSpec
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 
 class Simulator(Protocol):

@@ -39,19 +39,12 @@ from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.neat.population import Population
-from swarmtai.runs import (
-    Checkpoint,
-    OpenRun,
-    RunWriter,
-    best_path,
-    discard_after,
-    new_run,
-    population_path,
-    read_npz,
-    read_records,
-    resumed_run,
-    write_run_config,
-)
+from swarmtai.runs.checkpoint import Checkpoint
+from swarmtai.runs.layout import best_path, population_path, read_npz
+from swarmtai.runs.lifecycle import OpenRun, discard_after, new_run, resumed_run
+from swarmtai.runs.read import read_records
+from swarmtai.runs.safety import write_run_config
+from swarmtai.runs.writer import RunWriter
 from swarmtai.search.novelty import Archive
 from swarmtai.search.strategies import Generation
 from swarmtai.tasks import get_task

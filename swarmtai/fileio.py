@@ -70,3 +70,16 @@ def write_atomic(path: Path, write: Callable[[IO[bytes]], object]) -> None:
 def write_text_atomic(path: Path, text: str) -> None:
     """Write UTF-8 ``text`` to ``path`` atomically."""
     write_atomic(path, lambda fh: fh.write(text.encode("utf-8")))
+
+
+def check_out_path(path: Path) -> None:
+    """An output folder (a run's, a study's, a report's) must not be /, the home directory, a
+    file, or below a file."""
+    resolved = path.resolve()
+    if resolved == Path(resolved.anchor) or resolved == Path.home().resolve():
+        raise SwarmtaiError(f"--out {path} is {resolved}; give a folder of its own for the run")
+    if path.exists() and not path.is_dir():
+        raise SwarmtaiError(f"--out {path} is a file, not a folder")
+    for parent in resolved.parents:
+        if parent.exists() and not parent.is_dir():
+            raise SwarmtaiError(f"--out {path} lies below {parent}, which is a file")

@@ -18,7 +18,7 @@ from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.evolve import GenerationData, RunInfo, Summary
 from swarmtai.palette import ROBOT_COLOURS
 from swarmtai.progress import duration
-from swarmtai.runs import RECORDING
+from swarmtai.runs.layout import RECORDING
 from swarmtai.tasks import get_task
 
 

@@ -22,9 +22,9 @@ import numpy.typing as npt
 
 from swarmtai.neat.genome import Genome
 from swarmtai.palette import DEAD, ROBOT_COLOURS
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import Trace
 from swarmtai.tasks.base import Task
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import Trace
 
 TRAIL_EVERY = 5
 """Trails are sampled every 5 steps (0.5 s)."""

@@ -221,7 +221,8 @@ def what_was_run(study: Study, runs_dir: Path, command: str) -> list[str]:
     """The comparison's opening: the command, the study, and per preset the sizes read back from
     the runs themselves, with the unfinished runs named."""
     from swarmtai.analysis.collection import method_label
-    from swarmtai.runs import CONFIG, load_run
+    from swarmtai.runs.layout import CONFIG
+    from swarmtai.runs.read import load_run
 
     lines = [
         f"Command: `{command}`",
@@ -298,7 +299,7 @@ def reproduce(
 ) -> dict[str, Any]:
     """Run (or continue) ``study`` into ``out/runs`` and write ``out/report``; return the sweep's
     rows, the files written and the verdict counts. With ``compact`` every run is packed
-    (:mod:`swarmtai.compact`) as soon as it finishes, and the rest when the sweep ends or is
+    (:mod:`swarmtai.runs.compact`) as soon as it finishes, and the rest when the sweep ends or is
     stopped: a study folder small enough to commit, which the same call continues anywhere; a
     machine lost mid-study costs at most its runs in progress. With ``report_only`` nothing is
     run: the report and the comparison are written from the runs as they stand (the unfinished
@@ -312,8 +313,7 @@ def reproduce(
     )
     from swarmtai.analysis.paper import PAPER, load_paper
     from swarmtai.analysis.report import check_report_dir, write_report
-    from swarmtai.fileio import write_text_atomic
-    from swarmtai.runs import check_out_path
+    from swarmtai.fileio import check_out_path, write_text_atomic
     from swarmtai.sweep import Resources, sweep
 
     paper = load_paper(PAPER.with_name(f"{study.claims}.toml"))  # found broken before the runs
@@ -374,8 +374,8 @@ def pack_ended(run: Path, stream: TextIO | None) -> None:
     committable form even if the study is then cut off without a chance to pack (a machine
     shut down, a session's end). A run that cannot be packed now is left loose and named: the
     study's closing :func:`pack_study` tries it again."""
-    from swarmtai.compact import pack_run
-    from swarmtai.packed import is_packed
+    from swarmtai.runs.compact import pack_run
+    from swarmtai.runs.packed import is_packed
 
     try:
         if not is_packed(run):
@@ -388,10 +388,10 @@ def pack_ended(run: Path, stream: TextIO | None) -> None:
 
 def pack_study(runs_dir: Path) -> int:
     """Pack every run of a study's ``runs/`` folder that is not packed yet (a stopped sweep's
-    workers may hold a run's lock for a moment: :func:`swarmtai.compact.pack_run` waits for
+    workers may hold a run's lock for a moment: :func:`swarmtai.runs.compact.pack_run` waits for
     it); return how many were packed now."""
-    from swarmtai.compact import pack_run, run_dirs_below
-    from swarmtai.packed import is_packed
+    from swarmtai.runs.compact import pack_run, run_dirs_below
+    from swarmtai.runs.packed import is_packed
 
     try:
         runs = run_dirs_below(runs_dir)

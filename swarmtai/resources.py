@@ -96,8 +96,8 @@ def recorded_bytes(config: Any, task: Any) -> int:
     and once read), and its behaviour vectors, per trial and in an archive of the expected
     size after the last generation (float64)."""
     from swarmtai.behaviours import BEHAVIOURS
-    from swarmtai.sim.layout import world_spec
-    from swarmtai.sim.states import vector_size
+    from swarmtai.world.layout import world_spec
+    from swarmtai.world.states import vector_size
 
     worlds = config.neat.population * config.run.trials
     robots, steps = task.n_robots, config.sim.steps

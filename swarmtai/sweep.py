@@ -79,7 +79,10 @@ def parse_seeds(text: str) -> list[int]:
 def status(run_dir: Path, generations: int) -> str:
     """``done`` (complete), ``resume`` (has a checkpoint) or ``new``. A directory that exists,
     is not empty and is not a swarmtai run is an error: the sweep never touches it."""
-    from swarmtai.runs import LOCK, check_out_path, is_run_dir, read_checkpoint
+    from swarmtai.fileio import check_out_path
+    from swarmtai.runs.checkpoint import read_checkpoint
+    from swarmtai.runs.layout import LOCK
+    from swarmtai.runs.safety import is_run_dir
 
     check_out_path(run_dir)
     if not run_dir.exists() or not [p for p in run_dir.iterdir() if p.name != LOCK]:
@@ -102,7 +105,8 @@ def plan(spec: RunSpec, config: Any) -> str:
     import dataclasses
 
     from swarmtai.resources import check_resources
-    from swarmtai.runs import RunLock, validate_resume
+    from swarmtai.runs.lifecycle import validate_resume
+    from swarmtai.runs.safety import RunLock
 
     check_resources(config)
     state = status(spec.run_dir, config.run.generations)
@@ -181,7 +185,8 @@ def run_one(
     from swarmtai.config import Config
     from swarmtai.evolve import evolve_run, write_config
     from swarmtai.observers import make_observers
-    from swarmtai.runs import OpenRun, new_run, read_records, resumed_run
+    from swarmtai.runs.lifecycle import OpenRun, new_run, resumed_run
+    from swarmtai.runs.read import read_records
 
     config = Config.from_dict(config_data)
     path = Path(run_dir)
@@ -249,7 +254,7 @@ def sweep(
     shortcuts = {k: v for k, v in (shortcuts or {}).items() if v is not None}
     # everything that can be wrong is found here, before Ray starts; seed-major order, so an
     # interrupted sweep has about as many runs of every preset
-    from swarmtai.runs import run_dir_name
+    from swarmtai.runs.layout import run_dir_name
 
     pairs = [(p, s) for s in seeds for p in presets] if order is None else list(order)
     twice = sorted({f"{p} seed {s}" for p, s in pairs if pairs.count((p, s)) > 1})
@@ -412,7 +417,7 @@ class StopSignals:
 
 def _stored_generations(spec: RunSpec) -> int:
     """How many generations the run directory holds (its checkpoint's), 0 for none."""
-    from swarmtai.runs import read_checkpoint
+    from swarmtai.runs.checkpoint import read_checkpoint
 
     checkpoint = read_checkpoint(spec.run_dir) if spec.run_dir.is_dir() else None
     return 0 if checkpoint is None else int(checkpoint.next_generation)
@@ -476,7 +481,7 @@ def prior_seconds_per_generation(
 def stored_seconds_per_generation(specs: Sequence[RunSpec]) -> float | None:
     """The mean time of the generations already stored in the runs (generation 0, which holds
     the kernels' compilation, left out): what a restarted sweep's first ETA is computed from."""
-    from swarmtai.runs import read_records
+    from swarmtai.runs.read import read_records
 
     seconds = [
         float(r["seconds"]["total"])

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from swarmtai.sim import backend
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
 from swarmtai.tasks import get_task
+from swarmtai.world.params import SimParams
 
 
 @pytest.fixture(scope="session")

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from swarmtai.packed import MANIFEST, PACKED_FILES
 from swarmtai.runs import load_run
+from swarmtai.runs.packed import MANIFEST, PACKED_FILES
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "docs" / "reproduction" / "paper-size"

@@ -270,7 +270,7 @@ def test_the_state_key_width_comes_from_the_task() -> None:
     does not; aggregation's 12: 38^12 = 9.0e18 fits, 39^12 = 1.2e19 not; one more sharing
     input (18 values) would allow 11 (11^18 = 5.6e18; 12^18 = 2.7e19 overflows, as 12 levels,
     the old fixed limit, would have silently)."""
-    from swarmtai.sim.states import max_bins, state_keys
+    from swarmtai.world.states import max_bins, state_keys
 
     assert (max_bins(17), max_bins(12), max_bins(18)) == (13, 38, 11)
     assert 13**17 < 2**63 <= 14**17

@@ -32,29 +32,30 @@ def uninterrupted(tmp_path_factory) -> Path:
 
 def _fail_writes(monkeypatch, where: str) -> None:
     """ENOSPC at generation 2's ``where`` write (the interrupted run resumes at 2)."""
-    from swarmtai import observers, runs
+    from swarmtai import observers
+    from swarmtai.runs import layout, writer
 
     def enospc(path: object) -> OSError:
         return OSError(errno.ENOSPC, FULL, str(path))
 
     if where == "population":
-        real_npz = runs.write_npz
+        real_npz = writer.write_npz
 
         def write_npz(path: Path, arrays: dict) -> None:
             if path.name == "gen-0002.npz":
                 raise enospc(path)
             real_npz(path, arrays)
 
-        monkeypatch.setattr(runs, "write_npz", write_npz)
+        monkeypatch.setattr(writer, "write_npz", write_npz)  # as the writer calls it
     elif where == "checkpoint":
-        real_text = runs.write_text_atomic
+        real_text = writer.write_text_atomic
 
         def write_text_atomic(path: Path, text: str) -> None:
-            if path.name == runs.CHECKPOINT and json.loads(text)["generation"] == 2:
+            if path.name == layout.CHECKPOINT and json.loads(text)["generation"] == 2:
                 raise enospc(path)
             real_text(path, text)
 
-        monkeypatch.setattr(runs, "write_text_atomic", write_text_atomic)
+        monkeypatch.setattr(writer, "write_text_atomic", write_text_atomic)
     else:  # the recording: rerun's sink reports the failed write of run.rrd
         real_generation = observers.RerunObserver.generation
 

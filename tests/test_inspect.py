@@ -195,7 +195,7 @@ def packed_root(runs_root: Path, tmp_path_factory) -> Path:
     """The same runs, packed (swarmtai pack)."""
     import shutil
 
-    from swarmtai.compact import pack_runs
+    from swarmtai.runs.compact import pack_runs
 
     root = tmp_path_factory.mktemp("packed") / "runs"
     shutil.copytree(runs_root, root, ignore=shutil.ignore_patterns(".swarmtai.lock"))

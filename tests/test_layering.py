@@ -1,5 +1,7 @@
-"""The declared contracts between the packages: the simulator never imports the tasks, NEAT
-never imports the simulator, and the simulators take their world from a WorldSpec."""
+"""The declared contracts between the packages: no import runs back up a floor and none closes
+a circle, the world contract is the bottom floor, the simulator never imports the tasks, NEAT
+never imports the simulator, the analysis reads runs only through their read-back, and the
+simulators take their world from a WorldSpec."""
 
 from __future__ import annotations
 
@@ -8,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from swarmtai.sim import layout
-from swarmtai.sim.layout import AGGREGATION, SHARING, InputSlot, WorldSpec, world_spec
 from swarmtai.tasks import TASKS, get_task
+from swarmtai.world import layout
+from swarmtai.world.layout import AGGREGATION, SHARING, InputSlot, WorldSpec, world_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -40,13 +42,94 @@ def test_no_import_crosses_a_contract(folder: str, banned: tuple[str, ...]) -> N
     assert crossing == []
 
 
+def module_graph() -> dict[str, set[str]]:
+    """Every module of the package -> the swarmtai modules it imports, at the top or inside a
+    function alike (a lazy import is an import): ``from swarmtai.x import y`` names the
+    submodule ``swarmtai.x.y`` where there is one, else ``swarmtai.x``."""
+    package = ROOT / "swarmtai"
+    modules = {}
+    for path in sorted(package.rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        edges: set[str] = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("swarmtai"):
+                for alias in node.names:
+                    sub = f"{node.module}.{alias.name}"
+                    edges.add(sub if sub in modules else str(node.module))
+            elif isinstance(node, ast.Import):
+                edges.update(a.name for a in node.names if a.name.startswith("swarmtai"))
+        graph[name] = {e for e in edges if e in modules and e != name}
+    return graph
+
+
+def _faces(graph: dict[str, set[str]]) -> set[str]:
+    """The package faces: an ``__init__`` that only hands on its submodules' names. Importing one
+    reaches every submodule, so it is left out of the circles (its arrows are its package's)."""
+    return {m for m in graph if (ROOT / m.replace(".", "/") / "__init__.py").is_file()}
+
+
+def test_no_import_closes_a_circle() -> None:
+    """Topological order of every module of the package (faces aside): one exists exactly when
+    no import runs back up a floor."""
+    graph = module_graph()
+    faces = _faces(graph)
+    left = {m: {e for e in edges if e not in faces} for m, edges in graph.items() if m not in faces}
+    floors: list[set[str]] = []
+    while left:
+        ground = {m for m, edges in left.items() if not edges & set(left)}
+        assert ground, f"a circle among {sorted(left)[:8]}"
+        floors.append(ground)
+        left = {m: e for m, e in left.items() if m not in ground}
+    assert {"swarmtai.errors", "swarmtai.world.result"} <= floors[0] | floors[1]
+    assert len(floors) > 5  # the scan sees the imports
+
+
+def test_a_circle_would_be_found() -> None:
+    graph = {"a": {"b"}, "b": {"a"}}
+    left = dict(graph)
+    assert not {m for m, edges in left.items() if not edges & set(left)}
+
+
+FLOOR_RULES = [
+    ("swarmtai.world", ("swarmtai.errors", "swarmtai.fileio", "swarmtai.typed", "swarmtai.world")),
+    ("swarmtai.kernels", ("swarmtai.kernels", "swarmtai.world")),
+    ("swarmtai.neat", ("swarmtai.errors", "swarmtai.fileio", "swarmtai.typed", "swarmtai.neat")),
+    ("swarmtai.analysis", ("swarmtai.runs.read", "swarmtai.runs.layout", "!swarmtai.runs")),
+    ("swarmtai.tasks", ("!swarmtai.sim", "!swarmtai.kernels", "!swarmtai.runs")),
+    ("swarmtai.behaviours", ("!swarmtai.sim", "!swarmtai.kernels", "!swarmtai.runs")),
+]
+"""Per part of the package: the only swarmtai modules it may import (a prefix), or with ``!``
+those it must not (the analysis: of the run directory, only the read-back and its layout)."""
+
+
+@pytest.mark.parametrize(("part", "rule"), FLOOR_RULES)
+def test_each_part_imports_only_the_floors_below_it(part: str, rule: tuple[str, ...]) -> None:
+    graph = module_graph()
+    allowed = tuple(r for r in rule if not r.startswith("!"))
+    banned = tuple(r[1:] for r in rule if r.startswith("!"))
+    wrong = []
+    for module, edges in graph.items():
+        if module != part and not module.startswith(part + "."):
+            continue
+        for target in sorted(edges):
+            if any(target == a or target.startswith(a + ".") for a in allowed):
+                continue
+            if banned and not any(target == b or target.startswith(b + ".") for b in banned):
+                continue
+            wrong.append(f"{module} -> {target}")
+    assert wrong == []
+
+
 KERNEL_CONTRACT = (
-    "swarmtai.sim.layout",
-    "swarmtai.sim.params",
-    "swarmtai.sim.result",
-    "swarmtai.sim.states",
+    "swarmtai.world.layout",
+    "swarmtai.world.params",
+    "swarmtai.world.result",
+    "swarmtai.world.states",
 )
-"""What the kernels may import from swarmtai besides each other: the simulator's contract."""
+"""What the kernels may import from swarmtai besides each other: the world contract."""
 
 
 def test_the_kernels_import_only_each_other_and_the_sim_contract() -> None:
@@ -56,8 +139,8 @@ def test_the_kernels_import_only_each_other_and_the_sim_contract() -> None:
         m for m in ours if not m.startswith("swarmtai.kernels") and m not in KERNEL_CONTRACT
     )
     assert outside == []
-    assert {"swarmtai.sim.layout", "swarmtai.kernels.state"} <= ours  # the scan sees imports
-    assert "swarmtai.sim" not in ours  # `from swarmtai.sim import layout` is spelled out
+    assert {"swarmtai.world.layout", "swarmtai.kernels.state"} <= ours  # the scan sees imports
+    assert "swarmtai.sim" not in ours  # `from swarmtai.world import layout` is spelled out
 
 
 def _string_constants(path: Path) -> list[tuple[int, str]]:
@@ -261,3 +344,27 @@ def test_the_scan_for_strategy_names_finds_one() -> None:
         )
         found = [item.split(":", 1)[1] for item in _names_a_strategy(path)]
     assert sorted(found) == ["2: compares a mode with a literal", "3: 'pmcns'"]
+
+
+def _docstring(path: Path) -> str:
+    return ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
+
+
+def test_the_indexes_list_every_part() -> None:
+    """The package's index names every subpackage, and each package's index every module of it
+    (the run directory's, the kernels', the strategies' ...): an index that drifted from the
+    tree is found here."""
+    package = ROOT / "swarmtai"
+    top = _docstring(package / "__init__.py")
+    subpackages = sorted(p.parent.name for p in package.glob("*/__init__.py"))
+    assert [s for s in subpackages if f"swarmtai.{s}`" not in top] == []
+    missing = []
+    for init in sorted(package.rglob("__init__.py")):
+        if init.parent == package:
+            continue
+        dotted = ".".join(init.parent.relative_to(ROOT).parts)
+        index = _docstring(init)
+        parts = [p.stem for p in init.parent.glob("*.py") if p.stem != "__init__"]
+        parts += [p.parent.name for p in init.parent.glob("*/__init__.py")]
+        missing += [f"{dotted}.{m}" for m in sorted(parts) if f"{dotted}.{m}`" not in index]
+    assert missing == []

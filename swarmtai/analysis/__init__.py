@@ -7,10 +7,18 @@
 - :mod:`~swarmtai.analysis.som` -- Kohonen maps of behaviour vectors and region shares (Table 1);
 - :mod:`~swarmtai.analysis.complexity` -- least complex individual per fitness level
   (Tables 2-3);
+- :mod:`~swarmtai.analysis.quality` -- QD-score, coverage and the best fitness per cell of a
+  fixed behaviour grid, for every method;
 - :mod:`~swarmtai.analysis.plots` -- matplotlib figures of all of the above;
-- :mod:`~swarmtai.analysis.report` -- ``swarmtai report``: figures as PNG, tables as Markdown/CSV.
+- :mod:`~swarmtai.analysis.report` -- ``swarmtai report``: figures as PNG, tables as Markdown/CSV;
+- :mod:`~swarmtai.analysis.paper` -- the paper's numbers and claims (``paper.toml``, and the
+  claims files of the extension and variants studies);
+- :mod:`~swarmtai.analysis.evidence` -- effect sizes, intervals, the smallest reachable p and
+  power;
+- :mod:`~swarmtai.analysis.comparison` -- our runs against those claims, with verdicts.
 
-None of these modules imports the simulator.
+None of these modules imports the simulator; of the run directory they read only
+:mod:`swarmtai.runs.read`.
 """
 
 from swarmtai.analysis.collection import RunSet, load_runs, method_label

@@ -8,7 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from swarmtai.errors import SwarmtaiError
-from swarmtai.runs import CONFIG, Run, load_run, read_config_file
+from swarmtai.runs.layout import CONFIG
+from swarmtai.runs.read import Run, load_run, read_config_file
 from swarmtai.search.strategies import STRATEGIES
 
 

@@ -50,7 +50,7 @@ from swarmtai.analysis.evidence import (
 from swarmtai.analysis.fitness import highest_fitness, mann_whitney, per_generation_tests
 from swarmtai.analysis.paper import Paper, PaperClaim, PaperTable, PaperValue
 from swarmtai.errors import SwarmtaiError
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 HOLDS, CONTRADICTED, INCONCLUSIVE, UNTESTABLE = (
     "holds",

@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.analysis.fitness import first_reaching
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 READINGS = ("best", "all")
 """Which individuals Tables 2-3 range over: each generation's best, or all (module docstring)."""

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 
 def exploration_histogram(

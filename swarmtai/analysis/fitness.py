@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 
 def best_so_far(runs: Sequence[Run]) -> npt.NDArray[np.float64]:

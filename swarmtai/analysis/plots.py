@@ -10,7 +10,7 @@ import numpy.typing as npt
 
 from swarmtai.analysis.fitness import best_so_far, highest_fitness
 from swarmtai.analysis.som import BehaviourMap
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 from swarmtai.text import plural
 
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 BINS = 10
 """Cells per axis of the measures' grid."""

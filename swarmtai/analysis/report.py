@@ -328,7 +328,7 @@ def check_report_dir(out: Path) -> None:
     """A report goes to a new or empty folder, or to one a report was written to before (it
     holds the marker); any other folder holds the user's files and is refused untouched.
     Nothing is written."""
-    from swarmtai.runs import check_out_path
+    from swarmtai.fileio import check_out_path
 
     check_out_path(out)
     if out.is_dir() and any(out.iterdir()) and not _report_folder(out):

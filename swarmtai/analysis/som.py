@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.runs import Run
+from swarmtai.runs.read import Run
 
 
 @dataclass

@@ -2,7 +2,7 @@
 sensor-effector state in each of W equal time windows, the windows concatenated.
 
 - **Per trial.** Every ``every`` steps, the mean over the N robots of their state vectors
-  (:mod:`swarmtai.sim.states`; a dead robot's is the dead vector); each window's value is the
+  (:mod:`swarmtai.world.states`; a dead robot's is the dead vector); each window's value is the
   mean of those over its samples (the simulator keeps the window sums); the W windows in time
   order give 12 W values (aggregation) or 17 W (sharing). No discretisation, no filter.
 - **Trials merged** by the element-wise mean.
@@ -26,9 +26,9 @@ import numpy.typing as npt
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import Values
 from swarmtai.errors import SwarmtaiError
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
-from swarmtai.sim.states import StateSampling, vector_size
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
+from swarmtai.world.states import StateSampling, vector_size
 
 
 @dataclass(frozen=True)

@@ -21,10 +21,10 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.behaviours.values import Values
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
-from swarmtai.sim.states import StateSampling
 from swarmtai.typed import section_from_dict
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
+from swarmtai.world.states import StateSampling
 
 
 @dataclass(frozen=True)

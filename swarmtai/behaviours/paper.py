@@ -15,8 +15,8 @@ import numpy.typing as npt
 
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import Values
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 
 class TaskBehaviour(Behaviour):

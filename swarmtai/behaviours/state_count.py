@@ -2,7 +2,7 @@
 evolutionary swarm robotics", GECCO 2013; docs/extensions.md): how often the swarm's robots were
 in each discretised sensor-effector state.
 
-- **Per trial.** Every ``every`` steps each robot's state vector (:mod:`swarmtai.sim.states`:
+- **Per trial.** Every ``every`` steps each robot's state vector (:mod:`swarmtai.world.states`:
   12 values in aggregation, 17 in sharing) is discretised into ``bins`` levels, rounding half up,
   and the combined state counted 1/N (N robots); a dead robot counts in the one "dead" state. The
   simulator keeps one key per robot and sample; the counting is done here, in NumPy.
@@ -29,9 +29,9 @@ import numpy.typing as npt
 from swarmtai.behaviours.base import Behaviour
 from swarmtai.behaviours.values import SparseCounts, Values
 from swarmtai.errors import SwarmtaiError
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
-from swarmtai.sim.states import StateSampling, max_bins, vector_size
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
+from swarmtai.world.states import StateSampling, max_bins, vector_size
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
@@ -146,7 +146,7 @@ class StateCount(Behaviour):
     def check_task(self, options: Any, task: Any) -> None:
         """A state of the task's V values in ``bins`` levels is one int64 key (the levels as
         base-``bins`` digits): ``bins ** V`` must stay below 2^63, so at most
-        :func:`~swarmtai.sim.states.max_bins` levels (13 for sharing, 38 for aggregation)."""
+        :func:`~swarmtai.world.states.max_bins` levels (13 for sharing, 38 for aggregation)."""
         size = vector_size(task.spec)
         most = max_bins(size)
         if options.bins > most:

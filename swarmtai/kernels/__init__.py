@@ -16,8 +16,8 @@
   vector of lanes).
 
 The kernels import nothing from swarmtai but each other and the simulator's contract
-(:mod:`swarmtai.sim.layout`, :mod:`swarmtai.sim.params`, :mod:`swarmtai.sim.result`,
-:mod:`swarmtai.sim.states`).
+(:mod:`swarmtai.world.layout`, :mod:`swarmtai.world.params`, :mod:`swarmtai.world.result`,
+:mod:`swarmtai.world.states`).
 Importing this package imports Taichi but never initialises it; :mod:`swarmtai.sim.backend` is
 the one place that calls ``ti.init``.
 """

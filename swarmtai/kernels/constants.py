@@ -1,7 +1,7 @@
 """The kernel's constants: the rule codes, and every value a launch computes once from its
 parameters (:func:`kernel_constants`), as the step's functions see them (``C.half``, ...).
 
-The float64 parameter vector's slots are :data:`swarmtai.sim.params.KERNEL_PARAMS`, the integer
+The float64 parameter vector's slots are :data:`swarmtai.world.params.KERNEL_PARAMS`, the integer
 vector's :data:`SCALARS`; the front end (``swarmtai.sim.taichi_sim``) packs both by name.
 """
 
@@ -9,16 +9,16 @@ from collections import namedtuple
 
 import taichi as ti
 
-import swarmtai.sim.layout as layout
+import swarmtai.world.layout as layout
 from swarmtai.kernels.network import lanes_for
 from swarmtai.kernels.rings import ring_of
 from swarmtai.kernels.state import element, variable
-from swarmtai.sim.layout import SECTORS
-from swarmtai.sim.params import KERNEL_PARAMS
+from swarmtai.world.layout import SECTORS
+from swarmtai.world.params import KERNEL_PARAMS
 
 f32, f64 = ti.f32, ti.f64
 
-# Rule codes, in the order of swarmtai.sim.params' choices (COLLISIONS, CHARGE_SELECTS,
+# Rule codes, in the order of swarmtai.world.params' choices (COLLISIONS, CHARGE_SELECTS,
 # CHARGING_INPUTS, ENERGY_ORDERS): the front end passes each rule's index.
 STOP, SLIDE = range(2)
 NEAREST, STILL = range(2)
@@ -26,7 +26,7 @@ INPUT_SELECTED, INPUT_CHARGED = range(2)
 CHARGE_FIRST, TOGETHER = range(2)
 
 STATE_KEYS, STATE_WINDOWS = 1, 2
-"""The bits of the compile-time ``states``: which accumulators of swarmtai.sim.states the record
+"""The bits of the compile-time ``states``: which accumulators of swarmtai.world.states the record
 step keeps (0: none, the evolution of the paper's own behaviours pays nothing for them)."""
 
 INSIDE_MARGIN = 1.0e-4

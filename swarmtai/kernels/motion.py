@@ -8,12 +8,12 @@ decided.
 
 import taichi as ti
 
-import swarmtai.sim.layout as layout
+import swarmtai.world.layout as layout
 from swarmtai.kernels.constants import N_OUT
 from swarmtai.kernels.geometry import arc_move
 from swarmtai.kernels.network import LANES, living_lanes, robot_values, value, world_vectors
 from swarmtai.kernels.state import LOCAL_ROBOTS, lanes
-from swarmtai.sim.layout import STOP_THRESHOLD
+from swarmtai.world.layout import STOP_THRESHOLD
 
 f32, i32 = ti.f32, ti.i32
 

@@ -1,15 +1,15 @@
 """Step 9, record: the float64 statistics of F_s, b_simple and b_extra (paper Eq. 6-8), the 5 s
 position samples of aggregation's behaviours (Eq. 2-5), the sampled sensor-effector states of
-the generic behaviour measures (swarmtai.sim.states) and, when asked for, the full trace.
+the generic behaviour measures (swarmtai.world.states) and, when asked for, the full trace.
 """
 
 import taichi as ti
 
-import swarmtai.sim.states as st
+import swarmtai.world.states as st
 from swarmtai.kernels.constants import STATE_KEYS, STATE_WINDOWS
 from swarmtai.kernels.network import robot_values, value
-from swarmtai.sim.layout import AGGREGATION, POSE, SHARING, STOP_THRESHOLD
-from swarmtai.sim.result import (
+from swarmtai.world.layout import AGGREGATION, POSE, SHARING, STOP_THRESHOLD
+from swarmtai.world.result import (
     ALIVE_DISTANCE,
     ALIVE_ENERGY,
     ALIVE_SPEED,
@@ -30,7 +30,7 @@ STATE_LAYOUT = {
     for energy, spec in ((False, AGGREGATION), (True, SHARING))
 }
 """Per world (energy model off, on): the first inputs of its sector rings, its single inputs,
-its dead vector (swarmtai.sim.states), its quadrant values and single values: constants the
+its dead vector (swarmtai.world.states), its quadrant values and single values: constants the
 record step unrolls over."""
 
 
@@ -137,7 +137,7 @@ def record_states(
     cur: i32,
     energy: ti.template(),
 ):
-    """Sample ``i`` of the robots' sensor-effector states (swarmtai.sim.states, after Gomes &
+    """Sample ``i`` of the robots' sensor-effector states (swarmtai.world.states, after Gomes &
     Christensen 2013): each robot's vector from the inputs its network read this step and the
     outputs it gave (parity ``cur``), the dead vector for a dead robot; with STATE_KEYS its key
     (the levels of the values, ``#{cuts <= v}``, as the digits of a base-``bins`` number; -1 if

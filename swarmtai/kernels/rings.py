@@ -11,7 +11,7 @@ import taichi as ti
 
 from swarmtai.kernels.geometry import PI, TWO_PI, atan2_near, ray_disc
 from swarmtai.kernels.state import variable
-from swarmtai.sim.layout import SECTORS
+from swarmtai.world.layout import SECTORS
 
 f32, i32 = ti.f32, ti.i32
 

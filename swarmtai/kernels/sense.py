@@ -5,15 +5,15 @@ input holds its last reading (:func:`~swarmtai.kernels.network.set_input` writes
 
 import taichi as ti
 
-import swarmtai.sim.layout as layout
+import swarmtai.world.layout as layout
 from swarmtai.kernels.constants import INPUT_SELECTED
 from swarmtai.kernels.geometry import cos_sin, ray_walls
 from swarmtai.kernels.grid import cell_robot, cell_robots, neighbour_cells
 from swarmtai.kernels.network import robot_values, set_input
 from swarmtai.kernels.rings import cast_ring
 from swarmtai.kernels.state import LOCAL_ROBOTS, W_CHARGED, W_OWNER, lanes
-from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
-from swarmtai.sim.layout import OBSTACLE as OBS
+from swarmtai.world.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
+from swarmtai.world.layout import OBSTACLE as OBS
 
 f32, i32 = ti.f32, ti.i32
 
@@ -23,7 +23,7 @@ reading_scale = ti.func(layout.reading_scale)
 
 @ti.func
 def reading(value, full):
-    """:func:`swarmtai.sim.layout.reading`, composed from the same two functions (as a
+    """:func:`swarmtai.world.layout.reading`, composed from the same two functions (as a
     ``ti.func`` of its own: Taichi warns when a ``ti.func`` calls plain Python functions)."""
     return scaled_reading(value, reading_scale(full))
 

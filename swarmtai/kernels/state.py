@@ -22,7 +22,7 @@ from collections import namedtuple
 import taichi as ti
 from taichi.lang.impl import subscript
 
-from swarmtai.sim.result import STAT_NAMES
+from swarmtai.world.result import STAT_NAMES
 
 f32, f64, i32 = ti.f32, ti.f64, ti.i32
 
@@ -49,7 +49,7 @@ proposed move is accepted (1.0) or not (0.0), and the cos and sin of the heading
 State = namedtuple("State", (*ROBOT_COLUMNS, "world", "stats"))  # type: ignore[misc]
 """A world's state: the robot columns, the world slots (station: selected robot, anchor x and y,
 permanence, robot charged in the last station step) and
-the float64 statistics (swarmtai.sim.result.STAT_NAMES)."""
+the float64 statistics (swarmtai.world.result.STAT_NAMES)."""
 
 SCRATCH = ROBOT_COLUMNS[5:]
 """The scratch columns, in the order of their slots in the ``scratch`` array."""

@@ -52,7 +52,7 @@ from swarmtai.kernels.state import (
     world_state,
 )
 from swarmtai.kernels.station import update_station
-from swarmtai.sim.layout import POSE
+from swarmtai.world.layout import POSE
 
 i32 = ti.i32
 

@@ -3,8 +3,8 @@
 - :mod:`~swarmtai.search.novelty` -- k-NN sparseness and the archive;
 - :mod:`~swarmtai.search.weighting` -- weighted and scaled behaviour components (§6.1);
 - :mod:`~swarmtai.search.schedule` -- scalarization's rho over a run (§6.1);
-- :mod:`~swarmtai.search.strategies` -- the registry of strategies: fitness, random, novelty,
-  PMCNS, scalarization.
+- :mod:`~swarmtai.search.strategies` -- the registry of search strategies (one module each): the
+  paper's, MCNS, multiobjectivisation, NSLC and MAP-Elites.
 """
 
 from swarmtai.search.novelty import Archive, novelty

@@ -1,7 +1,7 @@
 """The NumPy reference simulator: the model of docs/model.md written for clarity, not speed.
 
 It runs one world at a time, one robot at a time, in float64, and returns the same
-:class:`~swarmtai.sim.result.SimResult` as the Taichi kernels. The tests compare the two; the
+:class:`~swarmtai.world.result.SimResult` as the Taichi kernels. The tests compare the two; the
 benchmark uses it as the baseline.
 
 One step of one world, numbered and named as in docs/model.md and the kernel
@@ -31,12 +31,12 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.neat.phenotype import Phenotype, activate
-from swarmtai.sim import layout
-from swarmtai.sim import result as rec
-from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult, Trace
-from swarmtai.sim.states import StateSampling, state_keys, state_vectors, vector_size
+from swarmtai.world import layout
+from swarmtai.world import result as rec
+from swarmtai.world.layout import HasWorldSpec, WorldSpec, world_spec
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult, Trace
+from swarmtai.world.states import StateSampling, state_keys, state_vectors, vector_size
 
 INF = math.inf
 SMALL_TURN = 1e-4
@@ -381,7 +381,7 @@ def simulate(
 ) -> SimResult:
     """Simulate every genome in every trial; ``poses`` is (T, R, 3), shared by all genomes, or
     (G, T, R, 3), each genome's own trials; ``states``: the sampled sensor-effector states to
-    keep (:mod:`swarmtai.sim.states`)."""
+    keep (:mod:`swarmtai.world.states`)."""
     p, spec = params, world_spec(world)
     steps = p.steps if steps is None else steps
     n_g = len(phenotypes)

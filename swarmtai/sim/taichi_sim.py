@@ -22,12 +22,13 @@ import numpy.typing as npt
 
 from swarmtai.interrupt import deferred_interrupt
 from swarmtai.neat.phenotype import Phenotype, PhenotypeBatch, flatten
-from swarmtai.sim import backend, held, layout
-from swarmtai.sim.layout import HasWorldSpec, WorldSpec, world_spec
+from swarmtai.sim import backend, held
 from swarmtai.sim.levels import by_levels
-from swarmtai.sim.params import KERNEL_PARAMS, SimParams, choice_codes
-from swarmtai.sim.result import STAT_NAMES, SimResult, Trace
-from swarmtai.sim.states import StateSampling, vector_size
+from swarmtai.world import layout
+from swarmtai.world.layout import HasWorldSpec, WorldSpec, world_spec
+from swarmtai.world.params import KERNEL_PARAMS, SimParams, choice_codes
+from swarmtai.world.result import STAT_NAMES, SimResult, Trace
+from swarmtai.world.states import StateSampling, vector_size
 
 
 def pack_params(p: SimParams) -> npt.NDArray[np.float64]:
@@ -187,7 +188,7 @@ class TaichiSimulator:
         steps (the state waits in the arrays between them; the results are the same);
         ``held_steps=False`` computes every network on every step instead of only what moves
         between two sensor updates (:mod:`swarmtai.sim.held`; the results are the same);
-        ``states`` asks for the sampled sensor-effector states (:mod:`swarmtai.sim.states`)."""
+        ``states`` asks for the sampled sensor-effector states (:mod:`swarmtai.world.states`)."""
         backend.init(arch)
         from swarmtai.kernels import launch  # imported after ti.init, on first use
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.genome import Genome
-from swarmtai.sim.layout import MAX_ROBOTS
 from swarmtai.tasks.aggregation import Aggregation
 from swarmtai.tasks.base import Task, harmonic_mean
 from swarmtai.tasks.sharing import Sharing
+from swarmtai.world.layout import MAX_ROBOTS
 
 TASKS: dict[str, type[Aggregation] | type[Sharing]] = {
     "aggregation": Aggregation,

@@ -12,10 +12,10 @@ from typing import ClassVar
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.sim.layout import AGGREGATION, WorldSpec
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
 from swarmtai.tasks.base import SpecTask
+from swarmtai.world.layout import AGGREGATION, WorldSpec
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 
 def centre_distances(positions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
@@ -62,7 +62,7 @@ class Aggregation(SpecTask):
 
     @property
     def spec(self) -> WorldSpec:
-        """The world the simulators run for this task (swarmtai.sim.layout.AGGREGATION)."""
+        """The world the simulators run for this task (swarmtai.world.layout.AGGREGATION)."""
         return AGGREGATION.with_robots(self.n_robots)
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:

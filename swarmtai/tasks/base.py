@@ -8,9 +8,9 @@ from typing import ClassVar, Protocol
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.sim.layout import WorldSpec
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
+from swarmtai.world.layout import WorldSpec
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 TRIAL_FITNESS_FLOOR = 1e-4
 """Trial fitness floor of the harmonic mean (docs/model.md)."""

@@ -11,7 +11,7 @@ import numpy.typing as npt
 
 from swarmtai.errors import PosesError
 from swarmtai.fileio import read_input_text
-from swarmtai.sim.params import SimParams
+from swarmtai.world.params import SimParams
 
 MAX_ATTEMPTS = 10_000
 MAX_ANGLE = 1000.0

@@ -12,11 +12,11 @@ from typing import ClassVar
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.sim import result as rec
-from swarmtai.sim.layout import SHARING, WorldSpec
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
 from swarmtai.tasks.base import SpecTask
+from swarmtai.world import result as rec
+from swarmtai.world.layout import SHARING, WorldSpec
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
 
 
 def _per_alive_step(result: SimResult, column: int) -> npt.NDArray[np.float64]:
@@ -50,7 +50,7 @@ class Sharing(SpecTask):
 
     @property
     def spec(self) -> WorldSpec:
-        """The world the simulators run for this task (swarmtai.sim.layout.SHARING)."""
+        """The world the simulators run for this task (swarmtai.world.layout.SHARING)."""
         return SHARING.with_robots(self.n_robots)
 
     def trial_fitness(self, result: SimResult, params: SimParams) -> npt.NDArray[np.float64]:

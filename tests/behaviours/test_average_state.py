@@ -7,11 +7,11 @@ import pytest
 
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.errors import SwarmtaiError
-from swarmtai.sim.layout import AGGREGATION
-from swarmtai.sim.params import SimParams
-from swarmtai.sim.result import SimResult
-from swarmtai.sim.states import StateSampling, from_trace
 from swarmtai.tasks import get_task
+from swarmtai.world.layout import AGGREGATION
+from swarmtai.world.params import SimParams
+from swarmtai.world.result import SimResult
+from swarmtai.world.states import StateSampling, from_trace
 
 
 def test_windows_are_the_swarm_mean_per_window_in_time_order() -> None:

@@ -12,8 +12,8 @@ from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.state_count import bray_curtis, count_states, euclidean
 from swarmtai.behaviours.values import SparseCounts, concat, from_arrays, take, to_arrays
 from swarmtai.search.novelty import measure_novelty
-from swarmtai.sim.layout import AGGREGATION
-from swarmtai.sim.states import StateSampling, from_trace
+from swarmtai.world.layout import AGGREGATION
+from swarmtai.world.states import StateSampling, from_trace
 
 STILL = 2 * sum(3**j for j in range(8)) + 3**9 + 3**10
 """Nothing seen (8 x level 2), count -1 (0), wheels 0 (1, 1), not stopped (0)."""

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
 from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
+from swarmtai.world.params import SimParams
 from tests.genomes import always_stop
 
 

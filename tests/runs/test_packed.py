@@ -1,4 +1,4 @@
-"""Packed runs (swarmtai.packed, swarmtai.compact; docs/evolution.md, "Packed runs"): what a
+"""Packed runs (swarmtai.runs.packed, swarmtai.runs.compact; docs/evolution.md, "Packed runs"):
 packed run reads back, a stopped run packed, moved and finished elsewhere ending as a run never
 stopped, and a damaged packed run refused untouched."""
 
@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmtai.compact import run_dirs_below
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.genome_json import genome_to_dict
-from swarmtai.packed import (
+from swarmtai.runs import FAULT_ENV, load_run, read_checkpoint
+from swarmtai.runs.compact import run_dirs_below
+from swarmtai.runs.packed import (
     BEST,
     MANIFEST,
     POPULATION,
@@ -22,7 +23,6 @@ from swarmtai.packed import (
     read_manifest,
     split_population,
 )
-from swarmtai.runs import FAULT_ENV, load_run, read_checkpoint
 from tests.test_evolve import contents, swarmtai
 
 TINY = ["--preset", "tiny-sharing", "--generations", "5", "--quiet"]

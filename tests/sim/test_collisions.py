@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import SimParams
 from tests.genomes import full_speed, random_complex
 from tests.sim.test_energy import poses_with
 

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import LEGACY_STATION, SimParams
 from swarmtai.tasks import get_task
 from swarmtai.tasks.base import harmonic_mean
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import LEGACY_STATION, SimParams
 from tests.genomes import always_stop, constant, full_speed
 
 FAR = [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)]

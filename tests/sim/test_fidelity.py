@@ -14,10 +14,10 @@ from swarmtai.config import build_config
 from swarmtai.evolve import trial_poses
 from swarmtai.neat.genome import ConnectionGene, fully_connected, io_nodes, make_genome
 from swarmtai.neat.phenotype import activate, compile_genome
-from swarmtai.sim.layout import ENERGY, STATION
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
 from swarmtai.tasks import get_task
+from swarmtai.world.layout import ENERGY, STATION
+from swarmtai.world.params import SimParams
 from tests.genomes import full_speed
 from tests.sim.test_energy import poses_with
 

@@ -13,10 +13,10 @@ import pytest
 from swarmtai.neat.genome import ConnectionGene, NodeGene, fully_connected
 from swarmtai.neat.phenotype import compile_genome, flatten
 from swarmtai.sim.held import held_links
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import SimParams
 from tests.genomes import io_nodes, make_genome, random_complex
 
 

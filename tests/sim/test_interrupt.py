@@ -18,10 +18,10 @@ import pytest
 import taichi
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.params import SimParams
 from tests.genomes import random_complex
 from tests.sim.test_layouts import assert_same
 

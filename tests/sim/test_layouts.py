@@ -11,11 +11,11 @@ import pytest
 
 from swarmtai.neat.genome import ConnectionGene, io_nodes, make_genome
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.layout import STOP_THRESHOLD
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.taichi_sim import TaichiSimulator
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses
+from swarmtai.world.layout import STOP_THRESHOLD
+from swarmtai.world.params import SimParams
 from tests.genomes import random_complex
 
 FIELDS = ("final_pose", "final_energy", "death_step", "samples", "stats")

@@ -103,8 +103,8 @@ def test_the_committed_populations_are_reordered_topologically(name: str) -> Non
 def test_level_order_gives_the_same_bytes(taichi_cpu, monkeypatch, name: str) -> None:
     """The committed evolved populations' 12 largest genomes, 3 trials of 400 steps: evaluated
     level by level and in the phenotype's own order, every result array is the same."""
-    from swarmtai.sim.params import SimParams
     from swarmtai.tasks.placement import random_poses
+    from swarmtai.world.params import SimParams
 
     genomes = load_evolved(BENCHMARKS / f"{name}-evolved.json.gz")
     genomes = sorted(genomes, key=lambda g: -len(g.connections))[:12]

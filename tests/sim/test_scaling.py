@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
 from swarmtai.sim.taichi_sim import TaichiSimulator, grid_size
 from swarmtai.tasks import get_task
 from swarmtai.tasks.placement import random_poses, separation
+from swarmtai.world.params import SimParams
 from tests.genomes import random_complex
 from tests.sim.test_agreement import agreeing_prefix
 from tests.sim.test_collisions import assert_no_overlap

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from swarmtai.sim.layout import CHARGING, COUNT, ENERGY, OBSTACLE, ROBOT, STATION
+from swarmtai.world.layout import CHARGING, COUNT, ENERGY, OBSTACLE, ROBOT, STATION
 from tests.genomes import always_stop
 
 FAR_AGG = [(-1.0, -1.0), (-1.0, 0.0), (-1.0, 1.0), (0.0, -1.0), (0.0, 1.0), (-0.5, 0.5)]

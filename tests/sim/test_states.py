@@ -1,4 +1,4 @@
-"""The sampled sensor-effector states (swarmtai.sim.states): the vector, its levels and keys by
+"""The sampled sensor-effector states (swarmtai.world.states): the vector, its levels and keys by
 hand, and the kernel's and the reference's accumulators against the same measure computed from
 a full trace."""
 
@@ -15,10 +15,13 @@ from hypothesis import strategies as hs
 from swarmtai.neat.config import NeatConfig
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.neat.population import Population
-from swarmtai.sim.layout import AGGREGATION, SHARING
-from swarmtai.sim.params import SimParams
 from swarmtai.sim.reference import ReferenceSimulator
-from swarmtai.sim.states import (
+from swarmtai.sim.taichi_sim import TaichiSimulator
+from swarmtai.tasks import get_task
+from swarmtai.tasks.placement import random_poses
+from swarmtai.world.layout import AGGREGATION, SHARING
+from swarmtai.world.params import SimParams
+from swarmtai.world.states import (
     StateSampling,
     dead_vector,
     from_trace,
@@ -28,9 +31,6 @@ from swarmtai.sim.states import (
     state_vectors,
     vector_size,
 )
-from swarmtai.sim.taichi_sim import TaichiSimulator
-from swarmtai.tasks import get_task
-from swarmtai.tasks.placement import random_poses
 
 
 def test_eight_sectors_reduce_to_four_by_the_minimum_of_three_neighbours() -> None:

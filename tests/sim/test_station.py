@@ -18,8 +18,8 @@ import pytest
 
 from swarmtai.neat.genome import ConnectionGene, io_nodes, make_genome
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.layout import CHARGING, ENERGY, STATION
-from swarmtai.sim.params import LEGACY_STATION, SimParams
+from swarmtai.world.layout import CHARGING, ENERGY, STATION
+from swarmtai.world.params import LEGACY_STATION, SimParams
 from tests.genomes import BIG, always_stop, constant, full_speed
 
 FAR = [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)]

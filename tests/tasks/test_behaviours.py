@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from swarmtai.neat.phenotype import compile_genome
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks import get_task
 from swarmtai.tasks.aggregation import cluster_counts
 from swarmtai.tasks.base import harmonic_mean
+from swarmtai.world.params import SimParams
 from tests.genomes import always_stop
 
 D_MAX = math.hypot(1.5, 1.5)
@@ -67,7 +67,7 @@ def test_aggregation_samples_every_five_seconds(taichi_sims) -> None:
 
 def test_sharing_fitness_formula_on_synthetic_records() -> None:
     """F_s = 0.9 |a_T|/N + 0.1 sum e / (T N emax) with 2 of 5 surviving (Eq. 6)."""
-    from swarmtai.sim.result import SimResult
+    from swarmtai.world.result import SimResult
 
     death = np.array([[[-1, -1, 10, 20, 30]]], np.int32)
     stats = np.zeros((1, 1, 5))

@@ -12,7 +12,7 @@ import pytest
 
 from swarmtai.neat.genome_json import genome_to_dict, load_genome
 from swarmtai.neat.phenotype import activate, compile_genome
-from swarmtai.sim.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
+from swarmtai.world.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
 
 ROOT = Path(__file__).resolve().parents[2]
 

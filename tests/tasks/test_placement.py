@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from swarmtai.errors import PosesError
-from swarmtai.sim.params import SimParams
 from swarmtai.tasks.placement import load_poses, random_poses
+from swarmtai.world.params import SimParams
 
 
 @pytest.mark.parametrize(("robots", "station"), [(7, False), (5, True)])

@@ -20,13 +20,12 @@ recording ``run.rrd``); unpacking writes the loose files, then removes ``packed.
 rest. A packing or unpacking stopped at any instant leaves a run that reads as one layout or
 the other, never half of one, and doing it again finishes it.
 
-This module is the format alone (names, writers, readers); :mod:`swarmtai.compact` packs and
-unpacks run directories.
+This module is the format (names, writers, readers) and :func:`unpack_run`, which turns a packed
+run back into the loose layout; :mod:`swarmtai.runs.compact` packs run directories.
 """
 
 from __future__ import annotations
 
-import io
 import json
 import lzma
 import zipfile
@@ -39,6 +38,7 @@ import numpy.typing as npt
 
 from swarmtai.errors import SwarmtaiError
 from swarmtai.fileio import write_atomic, write_text_atomic
+from swarmtai.runs.layout import CHECKPOINT, best_path, npz_bytes, population_path, write_npz
 
 PACKED_FORMAT = "swarmtai-packed-run/1"
 POPULATION, BEST, PACKED_ARCHIVE, PACKED_CHECKPOINT, MANIFEST = (
@@ -70,24 +70,6 @@ def stored_dtype(name: str, array: npt.NDArray[Any]) -> npt.DTypeLike:
     if array.dtype == np.float64 and name not in EXACT:
         return np.float32
     return array.dtype
-
-
-def npz_bytes(arrays: dict[str, npt.NDArray[Any]], compression: int = zipfile.ZIP_STORED) -> bytes:
-    """A .npz with fixed timestamps (np.savez stamps the current time), so identical arrays give
-    identical bytes: uncompressed (every generation of a running run) or, with
-    ``compression=zipfile.ZIP_LZMA``, LZMA-compressed members (a packed run; ``np.load`` reads
-    both)."""
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", compression) as zf:
-        for name in sorted(arrays):
-            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.compress_type = compression
-            member = io.BytesIO()
-            np.lib.format.write_array(
-                member, np.ascontiguousarray(arrays[name]), allow_pickle=False
-            )
-            zf.writestr(info, member.getvalue())
-    return buffer.getvalue()
 
 
 def population_arrays(
@@ -226,3 +208,22 @@ def read_packed_checkpoint_text(run_dir: Path) -> str | None:
     """The checkpoint's text of a packed run (None: the run had none)."""
     path = run_dir / PACKED_CHECKPOINT
     return _xz_text(path) if path.exists() else None
+
+
+def unpack_run(run_dir: Path) -> None:
+    """Turn a packed run back into the loose layout, so that it can go on (the caller holds
+    its lock and has validated it): the loose files and the checkpoint are written, then the
+    manifest is removed, then the other packed files."""
+    populations = read_packed_population(run_dir)
+    genomes = read_packed_best(run_dir)
+    checkpoint = read_packed_checkpoint_text(run_dir)
+    if checkpoint is None:
+        raise SwarmtaiError(f"{run_dir / PACKED_CHECKPOINT} is missing; the run cannot go on")
+    for g, arrays in enumerate(populations):
+        write_npz(population_path(run_dir, g), arrays)
+    for g, genome in enumerate(genomes):
+        write_text_atomic(best_path(run_dir, g), json.dumps(genome, indent=1) + "\n")
+    write_text_atomic(run_dir / CHECKPOINT, checkpoint)
+    (run_dir / MANIFEST).unlink()
+    for name in (POPULATION, BEST, PACKED_CHECKPOINT):
+        (run_dir / name).unlink(missing_ok=True)

@@ -68,10 +68,10 @@ class SimResult:
     trace: Trace | None = None
     state_keys: npt.NDArray[np.int64] | None = None
     """(G, T, E, R) each robot's state key at each of E samples, -1 dead
-    (:mod:`swarmtai.sim.states`; None unless asked for)."""
+    (:mod:`swarmtai.world.states`; None unless asked for)."""
     state_windows: npt.NDArray[np.float64] | None = None
     """(G, T, W, V) the swarm's summed state vectors in each of W time windows
-    (:mod:`swarmtai.sim.states`; None unless asked for)."""
+    (:mod:`swarmtai.world.states`; None unless asked for)."""
 
     @property
     def survivors(self) -> npt.NDArray[np.int64]:

@@ -1,4 +1,4 @@
-"""Packing and unpacking run directories (the packed layout: :mod:`swarmtai.packed`).
+"""Packing and unpacking run directories (the packed layout: :mod:`swarmtai.runs.packed`).
 
 A packed run holds what the report, the comparison, the notebooks and ``replay --best`` read,
 and what a resume needs, in about a tenth of the loose layout's bytes: a study's runs can be
@@ -18,35 +18,22 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from swarmtai.errors import SwarmtaiError
-from swarmtai.fileio import write_text_atomic
-from swarmtai.packed import (
-    BEST,
-    MANIFEST,
-    PACKED_CHECKPOINT,
-    POPULATION,
-    is_packed,
-    read_packed_best,
-    read_packed_checkpoint_text,
-    read_packed_population,
-    write_packed,
-)
-from swarmtai.runs import (
+from swarmtai.runs.layout import (
     ARCHIVE,
     CHECKPOINT,
     CONFIG,
     GENERATION_FILE,
     RECORDING,
-    RunInUseError,
-    RunLock,
     best_path,
-    discard_after,
-    is_run_dir,
     population_path,
     read_npz,
-    require_run_dir,
-    validate_resume,
-    write_npz,
 )
+from swarmtai.runs.lifecycle import discard_after, validate_resume
+from swarmtai.runs.packed import (
+    is_packed,
+    write_packed,
+)
+from swarmtai.runs.safety import RunInUseError, RunLock, is_run_dir, require_run_dir
 
 
 def _remove_loose(run_dir: Path) -> None:
@@ -118,25 +105,6 @@ def pack_run(run_dir: Path, *, wait: float = 0.0) -> bool:
         )
         _remove_loose(run_dir)
     return True
-
-
-def unpack_run(run_dir: Path) -> None:
-    """Turn a packed run back into the loose layout, so that it can go on (the caller holds
-    its lock and has validated it): the loose files and the checkpoint are written, then the
-    manifest is removed, then the other packed files."""
-    populations = read_packed_population(run_dir)
-    genomes = read_packed_best(run_dir)
-    checkpoint = read_packed_checkpoint_text(run_dir)
-    if checkpoint is None:
-        raise SwarmtaiError(f"{run_dir / PACKED_CHECKPOINT} is missing; the run cannot go on")
-    for g, arrays in enumerate(populations):
-        write_npz(population_path(run_dir, g), arrays)
-    for g, genome in enumerate(genomes):
-        write_text_atomic(best_path(run_dir, g), json.dumps(genome, indent=1) + "\n")
-    write_text_atomic(run_dir / CHECKPOINT, checkpoint)
-    (run_dir / MANIFEST).unlink()
-    for name in (POPULATION, BEST, PACKED_CHECKPOINT):
-        (run_dir / name).unlink(missing_ok=True)
 
 
 def run_dirs_below(folder: Path) -> list[Path]:

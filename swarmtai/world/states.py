@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from swarmtai.sim.layout import SECTORS, STOP_THRESHOLD, WorldSpec
+from swarmtai.world.layout import SECTORS, STOP_THRESHOLD, WorldSpec
 
 EFFECTORS = 3
 """Left wheel, right wheel, stop flag: the last three values of every state vector."""
