@@ -16,14 +16,17 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
+from swarmtai.errors import SwarmtaiError
+from swarmtai.fileio import write_atomic
 from swarmtai.neat.genome import Genome
 from swarmtai.world.params import SimParams
-from swarmtai.world.result import SimResult
+from swarmtai.world.result import SimResult, Trace
 
 MEASURES = ("task", "all")
 """Which behaviour measures an evaluation reports: the task's own, or every registered one."""
@@ -201,3 +204,19 @@ def _generic(
         else:
             out[name] = [float(v) for v in np.asarray(values, np.float64)[0]]
     return out
+
+
+def write_trace(path: Path, trace: Trace) -> None:
+    """Write the trace of the first genome's trials atomically, as ``evaluate --trace`` does
+    (its arrays and shapes: the README, ``evaluate``)."""
+    arrays = {
+        "pose": trace.pose[0],
+        "energy": trace.energy[0],
+        "inputs": trace.inputs[0],
+        "outputs": trace.outputs[0],
+        "charging": trace.charging[0],
+    }
+    try:
+        write_atomic(path, lambda fh: np.savez_compressed(fh, **arrays))
+    except OSError as exc:
+        raise SwarmtaiError(f"cannot write trace {path}: {exc.strerror}") from exc

@@ -83,3 +83,11 @@ def check_out_path(path: Path) -> None:
     for parent in resolved.parents:
         if parent.exists() and not parent.is_dir():
             raise SwarmtaiError(f"--out {path} lies below {parent}, which is a file")
+
+
+def check_output_file(path: Path, option: str) -> None:
+    """An output file's path must not be a folder, and its folder must exist."""
+    if path.is_dir():
+        raise SwarmtaiError(f"{option} {path} is a folder; give a file name")
+    if not path.parent.is_dir():
+        raise SwarmtaiError(f"{option} {path}: the folder {path.parent} does not exist")

@@ -241,3 +241,68 @@ def replay(
     return ReplaySummary(
         out, poses.shape[0], params.steps, ev.trial_fitness[0], float(ev.fitness[0])
     )
+
+
+@dataclass(frozen=True)
+class ReplayTarget:
+    """What ``swarmtai replay`` re-simulates: a genome, the task and physics it ran under, a
+    title for the recording and the trial combination of its fitness."""
+
+    genome: Genome
+    task: Task
+    params: SimParams
+    title: str
+    trial_mean: str
+
+
+def replay_target(
+    target: Path,
+    *,
+    generation: int | None = None,
+    best: bool = False,
+    task_name: str | None = None,
+    steps: int | None = None,
+) -> ReplayTarget:
+    """The genome of a run directory (generation ``generation``'s best, by default the
+    generation whose best post-evaluated highest; ``best`` is that default said explicitly),
+    under the run's task and physics, or of a genome file under ``task_name`` and the default
+    physics; ``steps`` replaces the steps per trial. Anything that does not fit is one
+    SwarmtaiError."""
+    import dataclasses
+
+    from swarmtai.config import Config
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.neat.genome_json import load_genome
+    from swarmtai.runs.read import load_run
+    from swarmtai.tasks import TASKS, check_genome, get_task
+
+    if generation is not None and best:
+        raise SwarmtaiError("give --generation G or --best, not both")
+    if not target.exists():
+        raise SwarmtaiError(f"{target} does not exist")
+    if target.is_dir():
+        run = load_run(target)
+        if not run.records:
+            raise SwarmtaiError(f"{target} has no finished generation")
+        config = Config.from_dict(run.config)
+        if task_name is not None and task_name != config.run.task:
+            raise SwarmtaiError(f"{target} is a {config.run.task} run, not {task_name}")
+        task, params = get_task(config.run.task, config.run.robots), config.sim
+        if generation is None:
+            generation = int(np.argmax(run.column("post_fitness")))
+        genome = run.best_genome(generation)
+        title = f"{config.preset or target.name} seed {config.run.seed}, generation {generation}"
+        trial_mean = config.run.trial_mean
+    else:
+        if generation is not None or best:
+            raise SwarmtaiError("--generation and --best need a run directory")
+        if task_name is None:
+            raise SwarmtaiError(f"a genome file needs --task {'|'.join(TASKS)}")
+        task, params = get_task(task_name), SimParams()
+        genome = load_genome(target)
+        title = target.stem
+        trial_mean = "harmonic"
+    check_genome(task, genome, target)
+    if steps is not None:
+        params = dataclasses.replace(params, steps=steps)
+    return ReplayTarget(genome, task, params, title, trial_mean)

@@ -134,6 +134,36 @@ def test_replay_errors(capsys, runs_root: Path, tmp_path: Path, args, message) -
     assert not out.exists()
 
 
+def test_the_replay_target_of_a_run_and_of_a_genome_file(runs_root: Path, tmp_path: Path) -> None:
+    """What ``replay`` re-simulates, as a notebook gets it: by default the generation whose best
+    post-evaluated highest, under the run's task and physics; a genome file under its task."""
+    import json
+
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.neat.genome_json import genome_to_dict
+    from swarmtai.replay import replay_target
+    from swarmtai.runs.read import load_run
+
+    run_dir = runs_root / "sharing" / "sharing-fit-s0"
+    run = load_run(run_dir)
+    chosen = replay_target(run_dir)
+    top = int(np.argmax(run.column("post_fitness")))
+    assert chosen.title == f"sharing-fit seed 0, generation {top}"
+    assert chosen.genome == run.best_genome(top)
+    assert (chosen.task.name, chosen.params.steps) == ("sharing", run.config["sim"]["steps"])
+    assert replay_target(run_dir, generation=1, steps=40).params.steps == 40
+    genome_file = tmp_path / "g.json"
+    genome_file.write_text(json.dumps(genome_to_dict(run.best_genome(0))))
+    loose = replay_target(genome_file, task_name="sharing")
+    assert (loose.title, loose.trial_mean, loose.params.steps) == ("g", "harmonic", 2500)
+    with pytest.raises(SwarmtaiError, match="needs --task"):
+        replay_target(genome_file)
+    with pytest.raises(SwarmtaiError, match="need a run directory"):
+        replay_target(genome_file, task_name="sharing", best=True)
+    with pytest.raises(SwarmtaiError, match="does not exist"):
+        replay_target(tmp_path / "nothing")
+
+
 def test_report_writes_figures_and_tables(capsys, runs_root: Path, tmp_path: Path) -> None:
     out = tmp_path / "report"
     code, _, err = run_cli(capsys, "report", str(runs_root), "--out", str(out))

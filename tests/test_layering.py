@@ -159,7 +159,7 @@ def _string_constants(path: Path) -> list[tuple[int, str]]:
     ]
 
 
-TASK_READERS = ("swarmtai/cli.py", "swarmtai/bench.py", "swarmtai/bench_behaviours.py")
+TASK_READERS = ("swarmtai/cli", "swarmtai/bench.py", "swarmtai/bench_behaviours.py")
 TASK_READERS += ("swarmtai/calibration.py", "swarmtai/behaviours/state_count.py")
 TASK_READERS += ("swarmtai/behaviours/average_state.py", "swarmtai/behaviours/base.py")
 TASK_READERS += ("swarmtai/observers.py", "swarmtai/analysis")
@@ -364,7 +364,7 @@ def test_the_indexes_list_every_part() -> None:
             continue
         dotted = ".".join(init.parent.relative_to(ROOT).parts)
         index = _docstring(init)
-        parts = [p.stem for p in init.parent.glob("*.py") if p.stem != "__init__"]
+        parts = [p.stem for p in init.parent.glob("*.py") if not p.stem.startswith("__")]
         parts += [p.parent.name for p in init.parent.glob("*/__init__.py")]
         missing += [f"{dotted}.{m}" for m in sorted(parts) if f"{dotted}.{m}`" not in index]
     assert missing == []
