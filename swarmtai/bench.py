@@ -170,6 +170,33 @@ def load_evolved(path: Path) -> list[Genome]:
     return load_population(path)
 
 
+def save_run_population(run_dir: Path, out: Path, *, overwrite: bool = False) -> str:
+    """Write ``run_dir``'s latest population (its checkpoint's genomes) as a population file
+    ``out`` that :func:`load_evolved` and ``bench sim --population`` read; return what the
+    file records as its source (preset, seed, generation and the run's sizes). An existing
+    ``out`` is replaced only with ``overwrite``; nothing is written when anything is wrong."""
+    from swarmtai.errors import SwarmtaiError
+    from swarmtai.fileio import check_output_file
+    from swarmtai.neat.genome_json import save_population
+    from swarmtai.runs.checkpoint import read_checkpoint
+    from swarmtai.runs.read import load_run
+
+    check_output_file(out, "OUT")
+    if out.exists() and not overwrite:
+        raise SwarmtaiError(f"{out} exists; give --overwrite to replace it")
+    genomes = load_evolved(run_dir)
+    checkpoint = read_checkpoint(run_dir)
+    assert checkpoint is not None  # load_evolved refused a run without one
+    config = load_run(run_dir).config
+    source = (
+        f"{config.get('preset') or run_dir.name} seed {config['run']['seed']}, generation "
+        f"{checkpoint.generation} (population {config['neat']['population']} x "
+        f"{config['run']['trials']} trials x {config['sim']['steps']} steps)"
+    )
+    save_population(out, genomes, source)
+    return f"{len(genomes)} genomes of {source}"
+
+
 def load_task_population(path: Path, task_name: str) -> list[Genome]:
     """:func:`load_evolved`, refused unless its genomes are ``task_name``'s."""
     from swarmtai.errors import SwarmtaiError

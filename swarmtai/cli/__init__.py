@@ -15,7 +15,7 @@ import sys
 import click
 
 from swarmtai.cli.bench import bench
-from swarmtai.cli.run import evaluate, evolve, presets, replay
+from swarmtai.cli.run import evaluate, evolve, presets, replay, save_population
 from swarmtai.cli.study import pack, report, reproduce, sweep
 from swarmtai.errors import StoppedError, SwarmtaiError
 
@@ -26,8 +26,9 @@ def cli() -> None:
     """Evolve neural controllers for robot swarms (Gomes et al. 2013)."""
 
 
-for command in (evolve, evaluate, replay, report, pack, sweep, reproduce, presets, bench):
+for command in (evolve, evaluate, replay, save_population, report, pack, sweep, reproduce, presets):
     cli.add_command(command)
+cli.add_command(bench)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -1,5 +1,6 @@
 """The commands of one run: ``evolve`` (a new or resumed run), ``evaluate`` (a genome's
-fitness), ``replay`` (a recording of a run's or a genome's trials) and ``presets``."""
+fitness), ``replay`` (a recording of a run's or a genome's trials), ``save-population`` (a run's
+latest population as a population file) and ``presets``."""
 
 from __future__ import annotations
 
@@ -313,3 +314,16 @@ def presets() -> None:
         f"({experiments_path()}; ~time: a rough estimate for one run on one CPU core, from "
         "robot-steps measured on evolved populations)"
     )
+
+
+@click.command("save-population")
+@click.argument("run_dir", metavar="RUN_DIR", type=click.Path(path_type=Path))
+@click.argument("out", metavar="OUT.json.gz", type=click.Path(path_type=Path))
+@click.option("--overwrite", is_flag=True, help="Replace OUT if it exists.")
+def save_population(run_dir: Path, out: Path, overwrite: bool) -> None:
+    """Save a run's latest population (its checkpoint's genomes) as a population file, which
+    `swarmtai bench sim --population OUT` measures."""
+    from swarmtai.bench import save_run_population
+
+    saved = save_run_population(run_dir, out, overwrite=overwrite)
+    click.echo(f"{saved} -> {out}")
