@@ -20,7 +20,6 @@ import copy
 import dataclasses
 import os
 import re
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,6 +27,7 @@ from typing import Any
 
 from swarmtai.behaviours import BEHAVIOURS, behaviours_for, get_behaviour
 from swarmtai.errors import SwarmtaiError
+from swarmtai.fileio import tomllib
 from swarmtai.neat.config import NeatConfig
 from swarmtai.search.strategies import (
     OPTION_OWNERS,
@@ -42,11 +42,6 @@ from swarmtai.tasks.base import TRIAL_MEANS
 from swarmtai.typed import section_from_dict, section_to_dict
 from swarmtai.world.layout import MAX_ROBOTS
 from swarmtai.world.params import SimParams
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 TASK_BEHAVIOURS = {name: behaviours_for(name) for name in TASKS}
 PLACEMENTS = ("individual", "shared")

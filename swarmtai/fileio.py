@@ -1,16 +1,24 @@
-"""Atomic file writes: readers see the old file or the new one, never half of one."""
+"""Files in and out: atomic writes (readers see the old file or the new one, never half of
+one), bounded reads of the user's input files, checks of output paths, and ``tomllib`` on every
+supported Python (the standard library's from 3.11, ``tomli`` before)."""
 
 from __future__ import annotations
 
 import functools
 import os
 import stat
+import sys
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
 from swarmtai.errors import SwarmtaiError
+
+if sys.version_info >= (3, 11):
+    import tomllib as tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib  # noqa: F401 (re-exported: the readers take it from here)
 
 MAX_INPUT_BYTES = 256 * 2**20
 """Input files (genomes, poses) larger than this are refused rather than read."""

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from setuptools import find_packages
 
-from swarmtai.config import tomllib
+from swarmtai.fileio import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -132,7 +132,7 @@ def _require(entry: dict[str, Any], keys: tuple[str, ...], where: str) -> None:
 def load_paper(path: Path = PAPER) -> Paper:
     """Read and check ``paper.toml``: every entry has an id, a task, a source and a text; ids
     are unique; kinds, measures and the fields each kind needs are known."""
-    from swarmtai.config import tomllib
+    from swarmtai.fileio import tomllib
 
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))

@@ -155,7 +155,8 @@ def validate_resume(run_dir: Path) -> tuple[Any, Checkpoint | None]:
     have their types and ranges, generations.jsonl holds generations 0..g in order, and every
     population, best and archive file the checkpoint needs exists and parses. Returns the
     configuration and the checkpoint (None: no generation finished yet)."""
-    from swarmtai.config import Config, tomllib
+    from swarmtai.config import Config
+    from swarmtai.fileio import tomllib
 
     require_run_dir(run_dir)
     marker = _marker(run_dir)

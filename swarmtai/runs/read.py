@@ -214,7 +214,7 @@ class Run:
 
 def read_config_file(run_dir: Path) -> dict[str, Any]:
     """The resolved configuration stored in config.toml."""
-    from swarmtai.config import tomllib
+    from swarmtai.fileio import tomllib
 
     path = run_dir / CONFIG
     try:

@@ -75,7 +75,7 @@ def test_a_folder_of_both_tasks_needs_a_task(runs_dir) -> None:
 def test_unfinished_runs_are_left_out_unless_asked_for(runs_dir) -> None:
     import tomli_w
 
-    from swarmtai.config import tomllib
+    from swarmtai.fileio import tomllib
 
     config = runs_dir / "fit-1" / "config.toml"
     data = tomllib.loads(config.read_text())
