@@ -26,9 +26,10 @@ def cli() -> None:
     """Evolve neural controllers for robot swarms (Gomes et al. 2013)."""
 
 
-for command in (evolve, evaluate, replay, save_population, report, pack, sweep, reproduce, presets):
+COMMANDS: tuple[click.Command, ...] = (evolve, evaluate, replay, save_population, presets)
+COMMANDS += (report, pack, sweep, reproduce, bench)  # one run's; many runs', the benchmarks
+for command in COMMANDS:
     cli.add_command(command)
-cli.add_command(bench)
 
 
 def main(argv: list[str] | None = None) -> None:
