@@ -16,8 +16,9 @@ from swarmtai.runs.packed import MANIFEST, PACKED_FILES
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "docs" / "reproduction" / "paper-size"
-BUDGET = 3 * 2**20
-"""Bytes of a finished packed paper-size run at most (docs/evolution.md, "Packed runs")."""
+BUDGET = {"sharing": 3 * 2**20, "aggregation": 4 * 2**20}
+"""Bytes of a finished packed paper-size run at most, per task (docs/evolution.md, "Packed
+runs"): an aggregation run stores b_cm and b_cl, 100 values per individual, against sharing's 6."""
 KEPT = {"config.toml", ".swarmtai-run", "generations.jsonl", "archive.npz", *PACKED_FILES}
 """The files of a packed run: all that git may hold of a run."""
 
@@ -57,14 +58,14 @@ def test_a_committed_run_is_packed_and_within_budget(name: str) -> None:
     assert run.config["run"]["trials"] == 10
     size = sum(p.stat().st_size for p in files)
     if run.finished and run.packed:
-        assert size <= BUDGET, f"{name}: {size / 2**20:.2f} MiB"
+        assert size <= BUDGET[run.config["run"]["task"]], f"{name}: {size / 2**20:.2f} MiB"
         assert run.population(run.generations - 1)["fitness"].shape == (200,)
         assert run.best_genome().complexity > 0
 
 
 def test_the_comparison_counts_the_committed_runs() -> None:
     text = (STUDY / "report" / "paper-comparison.md").read_text(encoding="utf-8")
-    for preset in ("sharing-fit", "sharing-ns"):
+    for preset in ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"):
         runs = [load_run(STUDY / "runs" / n) for n in RUNS if n.startswith(f"{preset}-s")]
         row = text.split(f"\n| {preset} | ", 1)[1].split("\n", 1)[0]
         assert f" | {len(runs)} ({sum(r.finished for r in runs)}) | " in row

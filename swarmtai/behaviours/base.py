@@ -44,6 +44,10 @@ class Behaviour(ABC):
     stored: ClassVar[bool] = False
     """True when the task's own records hold it (the paper's measures, stored for every run);
     False: computed and stored only when it is the run's ``search.behaviour``."""
+    packed_step: ClassVar[float | None] = None
+    """The grid a packed run rounds its stored values to (``swarmtai pack``; docs/evolution.md,
+    "Packed runs"): a power of two for a measure whose values are continuous and of known scale,
+    None to keep them to float32 (the default)."""
     Options: ClassVar[type] = NoOptions
     """The dataclass of its ``search.behaviour_options``."""
     source: ClassVar[str] = ""

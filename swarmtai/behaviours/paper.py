@@ -55,6 +55,11 @@ class CentreOfMass(TaskBehaviour):
     tasks = ("aggregation",)
     per_sample, size = True, 1
     source = "b_cm, Eq. 3 (§3.2)"
+    packed_step = 2.0**-12
+    """b_cm is a distance normalised to [0, 1] (Eq. 3): packed to 1/4096 (error at most 1.2e-4
+    per sample, against a median spread of 0.08 per sample over a generation's individuals in a
+    paper-size aggregation run) a 250-generation run fits the packed budget (docs/evolution.md,
+    "Packed runs")."""
 
 
 class Clusters(TaskBehaviour):

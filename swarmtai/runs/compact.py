@@ -30,7 +30,10 @@ from swarmtai.runs.layout import (
 )
 from swarmtai.runs.lifecycle import discard_after, validate_resume
 from swarmtai.runs.packed import (
+    PACKED_FORMAT,
     is_packed,
+    read_manifest,
+    unpack_run,
     write_packed,
 )
 from swarmtai.runs.safety import RunInUseError, RunLock, is_run_dir, require_run_dir
@@ -75,17 +78,27 @@ def _lock(run_dir: Path, wait: float) -> Iterator[None]:
         lock.__exit__(None, None, None)
 
 
+def packed_grids() -> dict[str, float]:
+    """The population arrays that packing rounds to a grid, with its step: every registered
+    behaviour measure that declares one (``Behaviour.packed_step``)."""
+    from swarmtai.behaviours import BEHAVIOURS  # the registry: lazily, as the lifecycle does
+
+    return {f"behaviour_{n}": b.packed_step for n, b in BEHAVIOURS.items() if b.packed_step}
+
+
 def pack_run(run_dir: Path, *, wait: float = 0.0) -> bool:
     """Pack one run directory in place (under its lock, waited for up to ``wait`` seconds):
     validated first as a resume would be, generations after its checkpoint discarded, the
     packed files written, then the loose ones removed. Returns False for a run with no
     finished generation (nothing to pack); a packed run is left as it is (a packing that was
-    stopped is finished)."""
+    stopped is finished), one packed in an older format is unpacked and packed again."""
     require_run_dir(run_dir)
     with _lock(run_dir, wait):
         if is_packed(run_dir):
-            _remove_loose(run_dir)
-            return True
+            if read_manifest(run_dir)["format"] == PACKED_FORMAT:
+                _remove_loose(run_dir)
+                return True
+            unpack_run(run_dir)  # an older format: rewritten in this one
         _, checkpoint = validate_resume(run_dir)
         if checkpoint is None:
             return False
@@ -102,6 +115,7 @@ def pack_run(run_dir: Path, *, wait: float = 0.0) -> bool:
             best_genomes=genomes,
             checkpoint_text=(run_dir / CHECKPOINT).read_text(encoding="utf-8"),
             archive=archive,
+            grids=packed_grids(),
         )
         _remove_loose(run_dir)
     return True
