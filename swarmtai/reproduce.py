@@ -170,6 +170,17 @@ STUDIES = {
             (("aggregation-fit", "aggregation-ns-cmcl"), 5),
         ),
     ),
+    "station-probe": Study(
+        "station-probe",
+        "the paper-size study's calibration probe: Fit against NS-simple on sharing at the "
+        "paper's size with the charging distance widened from 1.5 to 2 cm "
+        "(sim.charge_distance = 0.02; the 5-step delay kept), 2 seeds each, 250 generations, "
+        "to compare with the same seeds' first 250 generations at the defaults",
+        ("sharing-fit", "sharing-ns"),
+        2,
+        ("run.generations=250", "sim.charge_distance=0.02"),
+        summary="Fit vs NS-simple at full size with a 2 cm charging distance, 2 seeds each",
+    ),
     "extensions": Study(
         "extensions",
         "beyond the paper (its §6.1): the generic behaviour measures (combined state count, "

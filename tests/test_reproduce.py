@@ -58,6 +58,10 @@ def test_the_studies() -> None:
     assert select("paper-size", seeds=30, presets=["sharing-fit", "sharing-ns"]).plan() == [
         (p, s) for s in range(30) for p in ("sharing-fit", "sharing-ns")
     ]  # the full design of the central contrast (30 runs per method)
+    probe = STUDIES["station-probe"]  # the paper-size study's probe: one setting changed
+    assert probe.presets == ("sharing-fit", "sharing-ns")
+    assert (probe.seeds, len(probe.plan())) == (2, 4)
+    assert probe.overrides == ("run.generations=250", "sim.charge_distance=0.02")
     extensions = STUDIES["extensions"]
     assert extensions.claims == "extensions"
     assert extensions.seeds == 8
