@@ -5,8 +5,8 @@ The paper (§4.2, footnote): about 1% of randomly generated controllers keep at 
 alive to the end in at least one of 10 trials. Neither the paper nor the original code gives
 the charging distance or the charging delay, so both are calibrated; this script measures the
 lower end of that calibration on random initial populations (3 seeds x 200 genomes x 10 trials,
-exactly generation 0 of a run), and ``scripts/station_study.py`` the upper end. Run from the
-repository root:
+exactly generation 0 of a run), and ``swarmtai reproduce --study station`` the upper end. Run
+from the repository root:
 
     python scripts/charge_distance_curve.py [--seeds 3] [--distances 0.04,0.02,...]
         [--delays 0,5,...] [--set sim.key=value ...] [--json]

@@ -170,16 +170,17 @@ STUDIES = {
             (("aggregation-fit", "aggregation-ns-cmcl"), 5),
         ),
     ),
-    "station-probe": Study(
-        "station-probe",
-        "the paper-size study's calibration probe: Fit against NS-simple on sharing at the "
-        "paper's size with the charging distance widened from 1.5 to 2 cm "
-        "(sim.charge_distance = 0.02; the 5-step delay kept), 2 seeds each, 250 generations, "
-        "to compare with the same seeds' first 250 generations at the defaults",
+    "station": Study(
+        "station",
+        "the charging station's upper-end calibration (docs/model.md, \"Calibrating the "
+        "station\"): Fit against NS-simple on sharing at the paper's size, 2 seeds each, 250 "
+        "generations, once per candidate setting given with --set (sim.charge_distance, "
+        "sim.charge_delay)",
         ("sharing-fit", "sharing-ns"),
         2,
-        ("run.generations=250", "sim.charge_distance=0.02"),
-        summary="Fit vs NS-simple at full size with a 2 cm charging distance, 2 seeds each",
+        ("run.generations=250",),
+        summary="the station's calibration: Fit vs NS-simple at full size, 2 seeds, 250 "
+        "generations, per setting given with --set",
     ),
     "extensions": Study(
         "extensions",
@@ -212,12 +213,20 @@ STUDIES = {
 CLAIMS_FILES = ("paper", "extensions", "variants")
 
 
-def select(study: str, seeds: int | None = None, presets: Sequence[str] = ()) -> Study:
+def select(
+    study: str,
+    seeds: int | None = None,
+    presets: Sequence[str] = (),
+    overrides: Sequence[str] = (),
+) -> Study:
     """A study by name, with its seed count or presets replaced when given (either makes it
-    one group: every preset with seeds 0..seeds-1, the study's largest count by default)."""
+    one group: every preset with seeds 0..seeds-1, the study's largest count by default), and
+    ``overrides`` (``section.key=value``) applied after its own."""
     if study not in STUDIES:
         raise SwarmtaiError(f"unknown study '{study}' (known: {', '.join(STUDIES)})")
     chosen = STUDIES[study]
+    if overrides:
+        chosen = replace(chosen, overrides=(*chosen.overrides, *overrides))
     if seeds is None and not presets:
         return chosen
     return replace(

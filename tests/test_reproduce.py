@@ -58,10 +58,15 @@ def test_the_studies() -> None:
     assert select("paper-size", seeds=30, presets=["sharing-fit", "sharing-ns"]).plan() == [
         (p, s) for s in range(30) for p in ("sharing-fit", "sharing-ns")
     ]  # the full design of the central contrast (30 runs per method)
-    probe = STUDIES["station-probe"]  # the paper-size study's probe: one setting changed
-    assert probe.presets == ("sharing-fit", "sharing-ns")
-    assert (probe.seeds, len(probe.plan())) == (2, 4)
+    station = STUDIES["station"]  # the calibration's upper end, one setting per call
+    assert station.presets == ("sharing-fit", "sharing-ns")
+    assert (station.seeds, len(station.plan())) == (2, 4)
+    assert station.overrides == ("run.generations=250",)
+    probe = select("station", overrides=["sim.charge_distance=0.02"])
     assert probe.overrides == ("run.generations=250", "sim.charge_distance=0.02")
+    assert probe.plan() == station.plan()
+    sized = select("paper-size", overrides=["sim.charge_delay=20"])
+    assert sized.plan() == size.plan()  # the stages kept
     extensions = STUDIES["extensions"]
     assert extensions.claims == "extensions"
     assert extensions.seeds == 8
@@ -110,6 +115,41 @@ def test_reproduce_and_report_leave_a_folder_of_the_users_alone(tmp_path: Path) 
     with pytest.raises(SwarmtaiError, match="holds files that no swarmtai report wrote"):
         write_report(tmp_path, out / "report")
     assert sorted(p.name for p in (out / "report").iterdir()) == ["report.md"]
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ("sim.nope=1", "error: unknown key sim.nope (the keys of [sim]: "),
+        ("sim.charge_distance=abc", "error: sim.charge_distance must be float, got str 'abc'"),
+        ("charge_distance", "error: "),
+    ],
+)
+def test_a_bad_set_is_one_line_and_writes_nothing(tmp_path: Path, value: str, message: str) -> None:
+    """``reproduce --set`` (the station study's settings) checks every run's configuration
+    before anything is written."""
+    out = tmp_path / "station"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "swarmtai",
+            "reproduce",
+            "--study",
+            "station",
+            "--set",
+            value,
+            "--out",
+            str(out),
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    assert done.stderr.startswith(message)
+    assert len(done.stderr.strip().splitlines()) == 1
+    assert not out.exists()
 
 
 def test_a_report_written_before_the_marker_is_recognised(tmp_path: Path) -> None:

@@ -131,6 +131,13 @@ def sweep(
 )
 @click.option("--seeds", type=click.IntRange(min=1, max=1000), help="Seeds 0..N-1.")
 @click.option("--presets", "presets_", multiple=True, help="Replace the study's presets.")
+@click.option(
+    "--set",
+    "overrides",
+    multiple=True,
+    metavar="SECTION.KEY=VALUE",
+    help="Change a value in every run (after the study's own sizes).",
+)
 @click.option("--out", type=click.Path(path_type=Path), help="Default: reproduction-STUDY.")
 @click.option("--address", help="Ray cluster address (default: a local Ray instance).")
 @click.option("--cpus-per-run", type=click.FloatRange(min=0.1), default=1.0, show_default=True)
@@ -153,6 +160,7 @@ def reproduce(
     study: str,
     seeds: int | None,
     presets_: tuple[str, ...],
+    overrides: tuple[str, ...],
     out: Path | None,
     address: str | None,
     cpus_per_run: float,
@@ -171,7 +179,7 @@ def reproduce(
     from swarmtai.reproduce import select
     from swarmtai.sweep import Resources
 
-    chosen = select(study, seeds, presets_)
+    chosen = select(study, seeds, presets_, overrides)
     out = out if out is not None else Path(f"reproduction-{study}")
     result = run_study(
         chosen,
