@@ -4,6 +4,7 @@
 - :mod:`~swarmtai.tasks.aggregation` -- F_a, b_cm, b_cl, b_cmcl;
 - :mod:`~swarmtai.tasks.sharing` -- F_s, b_simple, b_extra;
 - :mod:`~swarmtai.tasks.placement` -- random start placement and poses files.
+- :mod:`~swarmtai.tasks.handmade` -- a hand-made sharing controller built from rules.
 """
 
 from __future__ import annotations

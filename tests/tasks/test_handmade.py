@@ -1,33 +1,55 @@
-"""The hand-made sharing controller (scripts/handmade_sharing.py, examples/sharing-handmade.json):
-the committed file is what the script builds, and each of its rules acts as its docstring says,
-checked on the network alone with constructed inputs."""
+"""The hand-made sharing controller (swarmtai.tasks.handmade, examples/sharing-handmade.json):
+the committed file is what the builder makes, its sizes come from the task, and each of its rules
+acts as its docstring says, checked on the network alone with constructed inputs."""
 
 from __future__ import annotations
 
-import importlib.util
+import dataclasses
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.genome_json import genome_to_dict, load_genome
 from swarmtai.neat.phenotype import activate, compile_genome
-from swarmtai.world.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION
+from swarmtai.tasks.handmade import handmade_sharing
+from swarmtai.tasks.sharing import Sharing
+from swarmtai.world.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION, InputSlot
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
 def script():
-    spec = importlib.util.spec_from_file_location("handmade", ROOT / "scripts/handmade_sharing.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """The builder, as the rule tests below call it."""
+    return SimpleNamespace(handmade=handmade_sharing)
 
 
-def test_the_committed_example_is_what_the_script_builds(script) -> None:
+def test_the_committed_example_is_what_the_builder_makes() -> None:
     committed = load_genome(ROOT / "examples/sharing-handmade.json")
-    assert genome_to_dict(committed) == genome_to_dict(script.handmade())
+    assert genome_to_dict(committed) == genome_to_dict(handmade_sharing())
+
+
+def test_its_sizes_come_from_the_task() -> None:
+    """26 inputs and 3 outputs: the rules' 9 hidden nodes are numbered 29-37; a world of 8
+    robots has the same network; one whose station ring is not 8 sectors is refused."""
+    genome = handmade_sharing()
+    assert sorted(n.id for n in genome.nodes if n.kind == "hidden") == list(range(29, 38))
+    assert genome_to_dict(handmade_sharing(Sharing(n_robots=8))) == genome_to_dict(genome)
+
+    class Narrow(Sharing):
+        @property
+        def spec(self):
+            base = super().spec
+            rings = tuple(
+                InputSlot("station", 4) if s.name == "station" else s for s in base.inputs
+            )
+            return dataclasses.replace(base, inputs=rings)
+
+    with pytest.raises(SwarmtaiError, match="8-sector obstacle, robot and station rings"):
+        handmade_sharing(Narrow())
 
 
 def outputs(script, **changes: float) -> tuple[float, float, bool]:
