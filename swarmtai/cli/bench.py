@@ -74,6 +74,54 @@ def bench_sim_command(
     click.echo(json.dumps(result) if as_json else format_sim(result))
 
 
+@bench.command("compare")
+@click.argument(
+    "checkouts", nargs=-1, required=True, type=click.Path(path_type=Path, file_okay=False)
+)
+@click.option("--genomes", type=click.IntRange(min=1), default=200, show_default=True)
+@click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
+@click.option("--steps", type=click.IntRange(min=50), default=1000, show_default=True)
+@click.option(
+    "--rounds",
+    type=click.IntRange(min=1),
+    default=6,
+    show_default=True,
+    help="Timings of each checkout, taken in turn; the medians count.",
+)
+@ONLY_TASKS
+@click.option(
+    "--population",
+    "population_path",
+    type=click.Path(path_type=Path),
+    help="Also time these genomes (as bench sim --population).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@ARCH
+def bench_compare_command(
+    checkouts: tuple[Path, ...],
+    genomes: int,
+    trials: int,
+    steps: int,
+    rounds: int,
+    tasks: tuple[str, ...],
+    population_path: Path | None,
+    as_json: bool,
+    arch: str,
+) -> None:
+    """The simulator of several checkouts (the first is the baseline), timed in turn round
+    after round by each one's own `bench sim`: median rates and paired ratios."""
+    import dataclasses
+
+    from swarmtai.bench_compare import BenchSize, compare, format_comparison
+
+    size = BenchSize(genomes, trials, steps, population_path, arch)
+    rows = compare(checkouts, size, tasks=tasks or tuple(TASKS), rounds=rounds)
+    if as_json:
+        click.echo(json.dumps([dataclasses.asdict(r) for r in rows]))
+    else:
+        click.echo(format_comparison(rows, checkouts))
+
+
 @bench.command("scaling")
 @click.option("--steps", type=click.IntRange(min=50), default=500, show_default=True)
 @click.option(
