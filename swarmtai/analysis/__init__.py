@@ -15,6 +15,9 @@
   claims files of the extension and variants studies);
 - :mod:`~swarmtai.analysis.evidence` -- effect sizes, intervals, the smallest reachable p and
   power;
+- :mod:`~swarmtai.analysis.checks` -- the comparison's rows and verdicts, the numbers and tables
+  checked;
+- :mod:`~swarmtai.analysis.claim_tests` -- the tests of the paper's claims;
 - :mod:`~swarmtai.analysis.comparison` -- our runs against those claims, with verdicts.
 
 None of these modules imports the simulator; of the run directory they read only

@@ -11,19 +11,17 @@ import pytest
 from scipy.stats import mannwhitneyu
 
 from swarmtai.analysis import load_runs
-from swarmtai.analysis.comparison import (
+from swarmtai.analysis.checks import (
     CONTRADICTED,
     HOLDS,
     INCONCLUSIVE,
     UNTESTABLE,
     VERDICTS,
-    check_claim,
     check_table,
     check_value,
-    compare,
-    comparison_markdown,
-    table_notes,
 )
+from swarmtai.analysis.claim_tests import check_claim
+from swarmtai.analysis.comparison import compare, comparison_markdown, table_notes
 from swarmtai.analysis.paper import PAPER, load_paper
 from swarmtai.errors import SwarmtaiError
 from tests.analysis.synthetic import make_run

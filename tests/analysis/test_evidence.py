@@ -12,7 +12,8 @@ import pytest
 from scipy.stats import mannwhitneyu
 
 from swarmtai.analysis import load_runs
-from swarmtai.analysis.comparison import CONTRADICTED, HOLDS, INCONCLUSIVE, check_claim
+from swarmtai.analysis.checks import CONTRADICTED, HOLDS, INCONCLUSIVE
+from swarmtai.analysis.claim_tests import check_claim
 from swarmtai.analysis.evidence import (
     EffectModel,
     a12,
@@ -78,7 +79,7 @@ def test_power_by_simulation_against_hand_cases() -> None:
     assert 0.012 < none < 0.032
     # the paper's sharing contrast (its paper_model): about 15 % at 6 runs, 31 % at 10, 88 % at 30
     claim = next(c for c in load_paper().claims if c.id == "sharing-ns-simple-above-fit")
-    from swarmtai.analysis.comparison import paper_effect
+    from swarmtai.analysis.claim_tests import paper_effect
 
     model = paper_effect(claim)
     powers = [mann_whitney_power(model, n, n, 0.01, rng) for n in (6, 10, 30)]

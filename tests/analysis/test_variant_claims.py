@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from swarmtai.analysis.claim_tests import check_claim, fisher_power
 from swarmtai.analysis.collection import load_runs
-from swarmtai.analysis.comparison import check_claim, fisher_power
 from swarmtai.analysis.paper import PAPER, PaperClaim, load_paper
 from swarmtai.reproduce import STUDIES
 from tests.analysis.synthetic import make_run
