@@ -5,15 +5,10 @@ from __future__ import annotations
 
 import pytest
 
-from swarmtai.config import (
-    build_config,
-    load_presets,
-    parse_override,
-    preset_summaries,
-    resolve_preset,
-)
+from swarmtai.config import build_config, parse_override
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evolve import evolve
+from swarmtai.presets import load_presets, preset_summaries, resolve_preset
 from swarmtai.reproduce import EXTENSION_PRESETS, PAPER_PRESETS, VARIANT_PRESETS
 
 PAPER = list(PAPER_PRESETS)

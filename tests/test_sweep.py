@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from swarmtai.errors import SwarmtaiError
-from swarmtai.sweep import parse_seeds
+from swarmtai.sweep_plan import parse_seeds
 
 
 def sweep(out: Path, *extra: str) -> subprocess.CompletedProcess:

@@ -299,7 +299,8 @@ def replay(
 @click.command()
 def presets() -> None:
     """List the presets of experiments.toml with a one-line description."""
-    from swarmtai.config import experiments_path, preset_size, preset_summaries
+    from swarmtai.config import preset_size
+    from swarmtai.presets import experiments_path, preset_summaries
     from swarmtai.progress import duration
 
     rows = preset_summaries()

@@ -101,8 +101,9 @@ def sweep(
     """Run presets x seeds as Ray tasks; a restarted sweep skips finished runs and resumes the
     unfinished ones. Progress (runs done, running, left; each run's generation and best so far;
     an ETA) goes to stderr while it runs."""
-    from swarmtai.sweep import Resources, format_rows, parse_seeds
+    from swarmtai.sweep import Resources, format_rows
     from swarmtai.sweep import sweep as run_sweep
+    from swarmtai.sweep_plan import parse_seeds
 
     rows = run_sweep(
         presets_,
