@@ -38,7 +38,7 @@ from swarmtai.analysis.evidence import a12, a12_interval
 from swarmtai.analysis.exploration import exploration_histogram
 from swarmtai.analysis.fitness import best_so_far, compare_methods, highest_fitness, mann_whitney
 from swarmtai.analysis.quality import QualityDiversity, method_measures
-from swarmtai.analysis.report import markdown_table, task_tables
+from swarmtai.analysis.report_tables import markdown_table, task_tables
 from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
 from swarmtai.assessment import GenomeEvaluation
 from swarmtai.behaviours import BEHAVIOURS

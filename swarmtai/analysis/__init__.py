@@ -11,6 +11,7 @@
   fixed behaviour grid, for every method;
 - :mod:`~swarmtai.analysis.plots` -- matplotlib figures of all of the above;
 - :mod:`~swarmtai.analysis.report` -- ``swarmtai report``: figures as PNG, tables as Markdown/CSV;
+- :mod:`~swarmtai.analysis.report_tables` -- the report's tables;
 - :mod:`~swarmtai.analysis.paper` -- the paper's numbers and claims (``paper.toml``, and the
   claims files of the extension and variants studies);
 - :mod:`~swarmtai.analysis.evidence` -- effect sizes, intervals, the smallest reachable p and

@@ -63,13 +63,13 @@ Arrays = ti.types.argpack(
     eval_start=ND(dtype=i32, ndim=1),
     order=ND(dtype=i32, ndim=1),
     bias=ND(dtype=f32, ndim=1),
-    steep=ND(dtype=f32, ndim=1),
-    act=ND(dtype=i32, ndim=1),
+    steepness=ND(dtype=f32, ndim=1),
+    activation=ND(dtype=i32, ndim=1),
     moving=ND(dtype=i32, ndim=1),
     conn_start=ND(dtype=i32, ndim=1),
     conn_split=ND(dtype=i32, ndim=1),
     conn_code=ND(dtype=i32, ndim=1),
-    conn_w=ND(dtype=f32, ndim=1),
+    conn_weight=ND(dtype=f32, ndim=1),
     # the worlds' state
     pose=ND(dtype=f32, ndim=3),
     robot_energy=ND(dtype=f64, ndim=2),
@@ -88,11 +88,11 @@ Arrays = ti.types.argpack(
     state_cuts=ND(dtype=f64, ndim=1),
     state_keys=ND(dtype=i64, ndim=3),
     state_windows=ND(dtype=f64, ndim=3),
-    tr_pose=ND(dtype=f32, ndim=4),
-    tr_energy=ND(dtype=f64, ndim=3),
-    tr_in=ND(dtype=f32, ndim=4),
-    tr_out=ND(dtype=f32, ndim=4),
-    tr_charge=ND(dtype=i8, ndim=3),
+    trace_pose=ND(dtype=f32, ndim=4),
+    trace_energy=ND(dtype=f64, ndim=3),
+    trace_inputs=ND(dtype=f32, ndim=4),
+    trace_outputs=ND(dtype=f32, ndim=4),
+    trace_charging=ND(dtype=i8, ndim=3),
 )
 """The kernel's arrays, each declared once by name, dtype and rank: one argument pack (``A``
 in every step function: ``A.values``, ``A.pose``, ...) that the front end

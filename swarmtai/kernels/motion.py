@@ -103,9 +103,9 @@ def trace_network(A: ti.template(), C: ti.template(), w: i32, r: i32, t: i32):
     for i in range(C.n_inputs + N_OUT):
         x = value(A, me + (2 * i + t % 2) * C.lanes)
         if i < C.n_inputs:
-            A.tr_in[w, t, r, i] = x
+            A.trace_inputs[w, t, r, i] = x
         else:
-            A.tr_out[w, t, r, i - C.n_inputs] = x
+            A.trace_outputs[w, t, r, i - C.n_inputs] = x
 
 
 @ti.func

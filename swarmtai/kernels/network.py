@@ -106,7 +106,7 @@ def link_sum(A: ti.template(), C: ti.template(), me: i32, cur: i32, start: f32, 
     """``start`` plus links ``q0 .. q1 - 1`` of one robot (``me``), in order."""
     total = start
     for q in range(q0, q1):
-        total = total + A.conn_w[q] * value(A, me + (A.conn_code[q] ^ cur) * C.lanes)
+        total = total + A.conn_weight[q] * value(A, me + (A.conn_code[q] ^ cur) * C.lanes)
     return total
 
 
@@ -122,7 +122,8 @@ def evaluate(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, cur: 
         if A.moving[e]:
             lane_set(A.partial, mp + node * C.lanes, total)
         total = link_sum(A, C, me, cur, total, A.conn_split[e], A.conn_start[e + 1])
-        set_value(A, me + (2 * node + cur) * C.lanes, squash(A.act[e], A.steep[e] * total))
+        out = squash(A.activation[e], A.steepness[e] * total)
+        set_value(A, me + (2 * node + cur) * C.lanes, out)
 
 
 @ti.func
@@ -135,7 +136,7 @@ def evaluate_held(A: ti.template(), C: ti.template(), g: i32, me: i32, mp: i32, 
         if A.moving[e]:
             start = lane_get(A.partial, mp + node * C.lanes)
             total = link_sum(A, C, me, cur, start, A.conn_split[e], A.conn_start[e + 1])
-            set_value(A, slot + cur * C.lanes, squash(A.act[e], A.steep[e] * total))
+            set_value(A, slot + cur * C.lanes, squash(A.activation[e], A.steepness[e] * total))
         else:
             set_value(A, slot + cur * C.lanes, value(A, slot + (1 - cur) * C.lanes))
 
@@ -146,7 +147,7 @@ def swarm_link_sum(A: ti.template(), base: i32, cur: i32, total: ti.template(), 
     world's first stored vector, whose slot ``k`` is vector ``base + k``): each link's weight
     scales its source slot's vector, one load, multiply and add for every robot at once."""
     for q in range(q0, q1):
-        total += A.conn_w[q] * A.values[base + (A.conn_code[q] ^ cur)]
+        total += A.conn_weight[q] * A.values[base + (A.conn_code[q] ^ cur)]
 
 
 @ti.func
@@ -166,7 +167,7 @@ def living_lanes(C: ti.template(), S: ti.template()):
 def store_living(A: ti.template(), at: i32, e: i32, total: ti.template(), living: ti.template()):
     """Node ``e``'s activation of ``total`` into stored vector ``at``, in the ``living`` lanes
     only: every lane is computed (one vector activation, no lane left to scalar code)."""
-    A.values[at] = ti.select(living, squash(A.act[e], A.steep[e] * total), A.values[at])
+    A.values[at] = ti.select(living, squash(A.activation[e], A.steepness[e] * total), A.values[at])
 
 
 @ti.func

@@ -103,9 +103,9 @@ def record_state(
     if ti.static(trace):
         for r in range(C.n_robots):
             for k in ti.static(range(POSE)):
-                A.tr_pose[w, t + 1, r, k] = S[k][r]
-            A.tr_energy[w, t + 1, r] = S.energy[r]
-            A.tr_charge[w, t, r] = ti.cast(1 if charged == r else 0, ti.i8)
+                A.trace_pose[w, t + 1, r, k] = S[k][r]
+            A.trace_energy[w, t + 1, r] = S.energy[r]
+            A.trace_charging[w, t, r] = ti.cast(1 if charged == r else 0, ti.i8)
 
 
 @ti.func

@@ -12,8 +12,7 @@ from swarmtai.kernels.grid import cell_robot, cell_robots, neighbour_cells
 from swarmtai.kernels.network import robot_values, set_input
 from swarmtai.kernels.rings import cast_ring
 from swarmtai.kernels.state import LOCAL_ROBOTS, W_CHARGED, W_OWNER, lanes
-from swarmtai.world.layout import CHARGING, COUNT, ENERGY, ROBOT, SECTORS, STATION
-from swarmtai.world.layout import OBSTACLE as OBS
+from swarmtai.world.layout import CHARGING, COUNT, ENERGY, OBSTACLE, ROBOT, SECTORS, STATION
 
 f32, i32 = ti.f32, ti.i32
 
@@ -124,7 +123,7 @@ def sense(
                     if d_sq < C.rob_reach_sq:
                         cast_ring(rob, A.rays, C.rob_ring, c, s, px, py, C.rad, qx, qy)
     for k in ti.static(range(SECTORS)):
-        set_input(A, C, me, OBS + k, scaled_reading(obs[k], C.obs_scale))
+        set_input(A, C, me, OBSTACLE + k, scaled_reading(obs[k], C.obs_scale))
         set_input(A, C, me, ROBOT + k, scaled_reading(rob[k], C.rob_scale))
     if ti.static(energy):
         sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)

@@ -67,8 +67,8 @@ def start(A: ti.template(), C: ti.template(), S: ti.template(), w: i32, trace: t
         S.death[r] = ALIVE
         if ti.static(trace):
             for k in ti.static(range(POSE)):
-                A.tr_pose[w, 0, r, k] = S[k][r]
-            A.tr_energy[w, 0, r] = C.emax
+                A.trace_pose[w, 0, r, k] = S[k][r]
+            A.trace_energy[w, 0, r] = C.emax
     first = world_vectors(C, w)
     for i in range(C.node_stride * C.lanes // LANES):  # every robot's values (and spare lanes)
         A.values[first + i] = LaneVector([0.0] * LANES)

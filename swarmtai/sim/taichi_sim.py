@@ -194,7 +194,9 @@ class TaichiSimulator:
 
         if layout not in ("auto", "world", "robot"):
             raise ValueError(f"unknown layout {layout!r}")
-        self._step = launch
+        self.kernels = launch
+        """The kernel's launch module (:mod:`swarmtai.kernels.launch`): its phases, its argument
+        pack and the step kernel."""
         self.spec = world_spec(world)
         self.params = params or SimParams()
         self.arch = arch
@@ -259,8 +261,8 @@ class TaichiSimulator:
         grid_n = self._grid if self._grid is not None else grid_size(p, n_r)
         if grid_n < 1:
             raise ValueError(f"the neighbour grid needs at least one cell per side, not {grid_n}")
-        k = self._step
-        local = n_r <= k.LOCAL_ROBOTS  # a thread keeps the swarm's state in its own variables
+        kernels = self.kernels
+        local = n_r <= kernels.LOCAL_ROBOTS  # a thread keeps the swarm's state in its own variables
         buf = self._buffers_for(n_w, n_r, batch.max_nodes, n_s, grid_n * grid_n)
         batch = by_levels(batch)  # nodes of one level side by side (the same floats)
         links = held.held_links(batch)  # which links change between sensor updates
@@ -272,13 +274,13 @@ class TaichiSimulator:
             "eval_start": batch.eval_start,
             "order": batch.order,
             "bias": batch.bias,
-            "steep": batch.steepness,
-            "act": batch.activation,
+            "steepness": batch.steepness,
+            "activation": batch.activation,
             "moving": links.moving,
             "conn_start": batch.conn_start,
             "conn_split": links.conn_split,
             "conn_code": np.ascontiguousarray(code[links.link_order], np.int32),
-            "conn_w": np.ascontiguousarray(batch.conn_weight[links.link_order]),
+            "conn_weight": np.ascontiguousarray(batch.conn_weight[links.link_order]),
         }
         if self.device:
             inputs = {name: _to_device(x) for name, x in inputs.items()}
@@ -300,20 +302,20 @@ class TaichiSimulator:
             "every_step": self._every_step,
             **sampled["scalars"],
         }
-        ints = np.array([scalars[name] for name in k.SCALARS], np.int32)
+        ints = np.array([scalars[name] for name in kernels.SCALARS], np.int32)
         arrays = {
             "ints": _to_device(ints) if self.device else ints,
             **inputs,
             **buf.state(),
             **sampled["arrays"],
-            "tr_pose": tr["pose"],
-            "tr_energy": tr["energy"],
-            "tr_in": tr["inputs"],
-            "tr_out": tr["outputs"],
-            "tr_charge": tr["charging"],
+            "trace_pose": tr["pose"],
+            "trace_energy": tr["energy"],
+            "trace_inputs": tr["inputs"],
+            "trace_outputs": tr["outputs"],
+            "trace_charging": tr["charging"],
         }
-        pack = k.pack_arrays(**arrays)  # built once: every launch of the run passes these
-        kernel = k.run_step
+        pack = kernels.pack_arrays(**arrays)  # built once: every launch of the run passes these
+        kernel = kernels.run_step
 
         def launch(phase: int, t0: int, t1: int) -> None:
             kernel(
@@ -321,7 +323,7 @@ class TaichiSimulator:
                 trace=trace,
                 phase=phase,
                 grid=grid_n > 1,
-                swarm=n_r if phase == k.WORLD else 0,  # compiled once per swarm size
+                swarm=n_r if phase == kernels.WORLD else 0,  # compiled once per swarm size
                 states=sampled["flags"],
                 t0=t0,
                 t1=t1,
@@ -331,16 +333,16 @@ class TaichiSimulator:
             )
 
         if self.layout == "world":
-            phase = k.WORLD if local else k.WORLD_ARRAYS
+            phase = kernels.WORLD if local else kernels.WORLD_ARRAYS
             chunk = self._launch_steps or steps
             for t0 in range(0, steps, chunk):
                 launch(phase, t0, min(t0 + chunk, steps))
         else:
-            launch(k.START, 0, 0)
+            launch(kernels.START, 0, 0)
             for t in range(steps):
-                launch(k.THINK, t, t + 1)
-                launch(k.COLLIDE, t, t + 1)
-                launch(k.SETTLE, t, t + 1)
+                launch(kernels.THINK, t, t + 1)
+                launch(kernels.COLLIDE, t, t + 1)
+                launch(kernels.SETTLE, t, t + 1)
         shape = (n_g, n_t)
         traced = None
         if trace:

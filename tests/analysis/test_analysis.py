@@ -193,7 +193,7 @@ def test_som_shares_sum_to_100_and_separate_clusters() -> None:
 def test_the_per_run_table_by_hand(runs_dir) -> None:
     """fit-0's best fitness in evolution is 0.7, 0.9, 0.2: it reaches 0.2, 0.4 and 0.6 in
     generation 0 and 0.8 in generation 1; fit-1's is 0.8, 0.95; ns-0's 0.2, 0.4."""
-    from swarmtai.analysis.report import run_rows
+    from swarmtai.analysis.report_tables import run_rows
 
     rows = run_rows(load_runs(runs_dir, task="sharing"), "sharing")
     assert rows[0] == [
@@ -227,7 +227,8 @@ def test_too_few_runs_get_no_test_and_the_report_says_so(runs_dir, tmp_path) -> 
     """1 NS-simple run against 2 Fit runs: the smallest reachable p is 2 / C(3, 1) = 2/3, so no
     U or p is printed; the per-generation figure is left out with a line saying why; every
     figure has a caption."""
-    from swarmtai.analysis.report import task_tables, testable, write_report
+    from swarmtai.analysis.report import write_report
+    from swarmtai.analysis.report_tables import task_tables, testable
 
     assert not testable(2, 1)
     assert not testable(3, 4)  # 2 / C(7, 3) = 0.057
@@ -264,7 +265,7 @@ def test_tests_with_runs_enough_name_whose_u_they_report(tmp_path) -> None:
     """4 NS-simple runs (highest 0.5-0.8) against 4 Fit runs (0.1-0.4): Fit is method B, as in
     the paper's claim and paper-comparison.md, so the U is NS-simple's, 16 (Fit's would be 0);
     the exact two-sided p is 2/70."""
-    from swarmtai.analysis.report import task_tables
+    from swarmtai.analysis.report_tables import task_tables
 
     for i in range(4):
         make_run(

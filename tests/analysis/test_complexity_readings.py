@@ -10,7 +10,7 @@ import pytest
 
 from swarmtai.analysis.collection import load_runs
 from swarmtai.analysis.complexity import complexity_table, first_reach_per_run
-from swarmtai.analysis.report import task_tables
+from swarmtai.analysis.report_tables import task_tables
 from tests.analysis.synthetic import make_run
 
 LEVELS = [0.2, 0.4, 0.6, 0.8]
