@@ -27,7 +27,8 @@ simulation runs. The names here are kept stable; modules not named here may chan
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Literal
 
@@ -81,7 +82,9 @@ __all__ = [
     "plots",
     "pooled_behaviours",
     "projection",
+    "refuse_on_resume",
     "save_genome",
+    "started_run",
     "task_tables",
     "train_map",
 ]
@@ -125,6 +128,54 @@ def evaluate(
     )
 
 
+def refuse_on_resume(given: Mapping[str, object]) -> None:
+    """A resume takes the run's stored configuration: a user error naming the first option of
+    ``given`` (option name -> value, None: not given) that was given anyway."""
+    from swarmtai.errors import SwarmtaiError
+
+    extra = [name for name, value in given.items() if value is not None]
+    if extra:
+        raise SwarmtaiError(f"a resume uses the run's stored configuration; drop {extra[0]}")
+
+
+@contextmanager
+def started_run(
+    preset: str,
+    out: Path | None,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    trials: int | None = None,
+    overrides: Sequence[str] = (),
+    overwrite: bool = False,
+    arch: str = "cpu",
+) -> Iterator[Any]:
+    """A new run of ``preset``, open in ``out`` (None: ``runs/PRESET-sSEED``), as ``swarmtai
+    evolve --preset`` and :func:`evolve` start one: its configuration built and checked
+    (:func:`swarmtai.config.run_config`), then its folder (:func:`swarmtai.runs.new_run`),
+    then the Taichi backend, all before anything is written (an error exit then has no Taichi
+    threads to tear down, and a backend that cannot start fails first)."""
+    from swarmtai.config import run_config
+    from swarmtai.runs.layout import run_dir_name
+    from swarmtai.runs.lifecycle import new_run
+    from swarmtai.sim import backend
+
+    config = run_config(
+        preset,
+        overrides,
+        seed=seed,
+        generations=generations,
+        population=population,
+        trials=trials,
+    )
+    run_dir = out if out is not None else Path("runs") / run_dir_name(preset, config.run.seed)
+    with new_run(
+        run_dir, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
+    ) as run:
+        yield run
+
+
 def evolve(
     preset: str,
     out: str | Path,
@@ -146,42 +197,38 @@ def evolve(
     progress lines on stderr. Bad input is a :class:`~swarmtai.errors.SwarmtaiError`, raised
     before anything is written; the recording (run.rrd) is written as the preset asks.
     """
-    from swarmtai.config import run_config
-    from swarmtai.errors import SwarmtaiError
     from swarmtai.evolve import evolve_run
     from swarmtai.observers import make_observers
-    from swarmtai.runs.lifecycle import new_run, resumed_run
-    from swarmtai.sim import backend
+    from swarmtai.runs.lifecycle import resumed_run
 
     out = Path(out)
     if resume:
-        given: dict[str, object] = {
-            "seed": seed,
-            "generations": generations,
-            "population": population,
-            "trials": trials,
-            "overrides": overrides or None,
-            "overwrite": overwrite or None,
-        }
-        extra = [name for name, value in given.items() if value is not None]
-        if extra:
-            raise SwarmtaiError(f"a resume uses the run's stored configuration; drop {extra[0]}")
+        refuse_on_resume(
+            {
+                "seed": seed,
+                "generations": generations,
+                "population": population,
+                "trials": trials,
+                "overrides": overrides or None,
+                "overwrite": overwrite or None,
+            }
+        )
         with resumed_run(out) as run:
             if not run.complete:
                 evolve_run(
                     run, arch=arch, observers=make_observers(run.config, out, progress=progress)
                 )
         return load_run(out)
-    config = run_config(
+    with started_run(
         preset,
-        overrides,
+        out,
         seed=seed,
         generations=generations,
         population=population,
         trials=trials,
-    )
-    with new_run(
-        out, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
+        overrides=overrides,
+        overwrite=overwrite,
+        arch=arch,
     ) as run:
-        evolve_run(run, arch=arch, observers=make_observers(config, out, progress=progress))
+        evolve_run(run, arch=arch, observers=make_observers(run.config, out, progress=progress))
     return load_run(out)

@@ -86,5 +86,8 @@ def test_api_evolve_is_the_cli_evolve(capsys, tmp_path: Path, taichi_cpu) -> Non
         api.evolve("tiny-sharing", mine, generations=2)
     with pytest.raises(SwarmtaiError, match="drop seed"):
         api.evolve("tiny-sharing", mine, resume=True, seed=3)
+    code, _, err = run_cli(capsys, "evolve", "--resume", str(mine), "--trials", "3")
+    assert code == 2
+    assert err == "error: a resume uses the run's stored configuration; drop --trials\n"
     assert api.evolve("tiny-sharing", mine, resume=True).generations == 2
     assert tree(mine) == before

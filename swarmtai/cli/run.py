@@ -144,53 +144,42 @@ def evolve(
     arch: str,
 ) -> None:
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
-    from swarmtai.config import run_config
-    from swarmtai.runs.layout import run_dir_name
-    from swarmtai.runs.lifecycle import new_run, resumed_run
+    from swarmtai.api import refuse_on_resume, started_run
+    from swarmtai.runs.lifecycle import resumed_run
 
     if (preset is None) == (resume_dir is None):
         raise SwarmtaiError("give either --preset NAME or --resume RUN_DIR")
     if resume_dir is not None:
-        given = [
-            o
-            for o, v in (
-                ("--seed", seed),
-                ("--generations", generations),
-                ("--population", population),
-                ("--trials", trials),
-                ("--out", out),
-                ("--set", overrides or None),
-            )
-            if v is not None
-        ]
-        if given:
-            raise SwarmtaiError(f"--resume uses the run's stored configuration; drop {given[0]}")
+        refuse_on_resume(
+            {
+                "--seed": seed,
+                "--generations": generations,
+                "--population": population,
+                "--trials": trials,
+                "--out": out,
+                "--set": overrides or None,
+            }
+        )
         with resumed_run(resume_dir) as run:
             if run.complete:
                 total = plural(run.config.run.generations, "generation")
                 click.echo(f"{resume_dir} is complete ({total})")
                 return
             _run_evolution(run, arch=arch, quiet=quiet)
-    else:
-        assert preset is not None
-        config = run_config(
-            preset,
-            overrides,
-            seed=seed,
-            generations=generations,
-            population=population,
-            trials=trials,
-        )
-        run_dir = out or Path("runs") / run_dir_name(preset, config.run.seed)
-        from swarmtai.sim import backend
-
-        # the folder is checked before Taichi starts (an error exit then has no Taichi threads
-        # to tear down: one such exit was seen to crash there), and a backend that cannot start
-        # fails before anything is written
-        with new_run(
-            run_dir, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
-        ) as run:
-            _run_evolution(run, arch=arch, quiet=quiet)
+        return
+    assert preset is not None
+    with started_run(
+        preset,
+        out,
+        seed=seed,
+        generations=generations,
+        population=population,
+        trials=trials,
+        overrides=overrides,
+        overwrite=overwrite,
+        arch=arch,
+    ) as run:
+        _run_evolution(run, arch=arch, quiet=quiet)
 
 
 def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
