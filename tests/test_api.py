@@ -14,9 +14,9 @@ from swarmtai.assessment import evaluate_genome
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.errors import SwarmtaiError
 from swarmtai.neat.genome_json import load_genome
+from tests.bad_input.test_safety import tree
 from tests.test_cli import EXAMPLES, run_cli
 from tests.test_evolve import contents
-from tests.test_safety import tree
 
 SHARING = EXAMPLES / "sharing-initial.json"
 

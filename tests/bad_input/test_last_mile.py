@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.bad_input.test_safety import interrupted_run, run_copy, tree  # noqa: F401 (fixtures)
 from tests.test_cli import EXAMPLES, run_cli
-from tests.test_safety import interrupted_run, run_copy, tree  # noqa: F401 (fixtures)
 
 QUICK = ["--generations", "2", "--quiet", "--set", "log.rerun=false"]
 

@@ -13,8 +13,8 @@ import pytest
 
 from swarmtai.config import build_config
 from swarmtai.errors import SwarmtaiError
-from tests.test_last_mile import finished_run, refused  # noqa: F401 (fixture)
-from tests.test_safety import tree
+from tests.bad_input.test_last_mile import finished_run, refused  # noqa: F401 (fixture)
+from tests.bad_input.test_safety import tree
 
 HUGE = "needs about"
 

@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from swarmtai.cli import main
-from tests.test_safety import tree
+from tests.bad_input.test_safety import tree
 
 GENOME = json.loads(Path("examples/sharing-initial.json").read_text())
 
@@ -158,8 +158,8 @@ def test_any_override(key: str, value: str) -> None:
 @pytest.fixture(scope="module")
 def stopped_run(tmp_path_factory) -> Path:
     from swarmtai.runs import FAULT_ENV
+    from tests.bad_input.test_safety import SMOKE3
     from tests.test_evolve import swarmtai
-    from tests.test_safety import SMOKE3
 
     out = tmp_path_factory.mktemp("stopped") / "run"
     args = ["evolve", "--preset", "tiny-sharing", "--out", str(out), *SMOKE3]

@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from swarmtai.cli import main
+from tests.bad_input.test_safety import SMOKE3, interrupted_run, run_copy  # noqa: F401 (fixtures)
 from tests.test_evolve import contents, logged_generations, swarmtai
-from tests.test_safety import SMOKE3, interrupted_run, run_copy  # noqa: F401 (fixtures)
 
 FULL = "No space left on device"
 
