@@ -4,8 +4,9 @@ It runs one world at a time, one robot at a time, in float64, and returns the sa
 :class:`~swarmtai.world.result.SimResult` as the Taichi kernels. The tests compare the two; the
 benchmark uses it as the baseline.
 
-One step of one world, numbered and named as in docs/model.md and the kernel
-(``kernels/step.py``):
+One step of one world, numbered and named as in docs/model.md and the kernels
+(:mod:`swarmtai.kernels`: ``sense``, ``network``, ``motion``, ``collide``, ``station``,
+``energy``, ``record``, put together by ``world``):
 
 1. ``sense``: every living robot senses (from the poses at the start of the step) on every
    ``sensor_period``-th step, and holds its last readings in between;

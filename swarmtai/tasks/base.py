@@ -26,7 +26,8 @@ class Task(Protocol):
 
     @property
     def name(self) -> str:
-        """``aggregation`` or ``sharing``."""
+        """Its name in the registry (``TASKS``) and in ``run.task``: the paper's
+        ``aggregation`` and ``sharing``, or a task added beside them."""
 
     @property
     def n_robots(self) -> int:
@@ -34,7 +35,8 @@ class Task(Protocol):
 
     @property
     def n_inputs(self) -> int:
-        """Network inputs: 17 (aggregation) or 26 (sharing)."""
+        """Network inputs, the width of its world's input slots (the paper's: 17 for
+        aggregation, 26 for sharing)."""
 
     @property
     def n_outputs(self) -> int:
