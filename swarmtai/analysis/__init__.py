@@ -19,6 +19,7 @@
 - :mod:`~swarmtai.analysis.checks` -- the comparison's rows and verdicts, the numbers and tables
   checked;
 - :mod:`~swarmtai.analysis.claim_tests` -- the tests of the paper's claims;
+- :mod:`~swarmtai.analysis.share_claims` -- the claims about shares of runs;
 - :mod:`~swarmtai.analysis.comparison` -- our runs against those claims, with verdicts.
 
 None of these modules imports the simulator; of the run directory they read only

@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarmtai.analysis.claim_tests import check_claim, fisher_power
+from swarmtai.analysis.claim_tests import check_claim
 from swarmtai.analysis.collection import load_runs
 from swarmtai.analysis.paper import PAPER, PaperClaim, load_paper
+from swarmtai.analysis.share_claims import fisher_power
 from swarmtai.reproduce import STUDIES
 from tests.analysis.synthetic import make_run
 
