@@ -36,7 +36,7 @@ float32 test included (its origin is at most that far from the station's centre,
 rounding far below the margin), so every sector reads 0 without a ray cast (sense). Remove the
 margin and a ray starting on the station's edge may round either way; make the threshold the
 station's radius and tests/sim/test_sensors.py fails (rays that start outside and point away
-see nothing). ``sta_inside_sq`` is that distance squared (0 when it is negative)."""
+see nothing). ``station_inside_sq`` is that distance squared (0 when it is negative)."""
 FAR_SQ = 1.0e30
 """A squared distance beyond any arena's (the station's search for the nearest robot)."""
 N_OUT = layout.SHARING.n_outputs
@@ -46,9 +46,9 @@ SCALARS = (
     "n_trials",
     "n_inputs",
     "sample_every",
-    "n_obs_rays",
-    "n_rob_rays",
-    "n_sta_rays",
+    "n_obstacle_rays",
+    "n_robot_rays",
+    "n_station_rays",
     "node_stride",
     "grid_n",
     "sensor_period",
@@ -80,13 +80,13 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "vmax",
         "dt",
         "dt64",
-        "obs_range",
-        "rob_range",
-        "sta_range",
-        "sta_start",
-        "obs_scale",
-        "rob_scale",
-        "sta_scale",
+        "obstacle_range",
+        "robot_range",
+        "station_range",
+        "station_ray_start",
+        "obstacle_scale",
+        "robot_scale",
+        "station_scale",
         "energy_scale",
         "emax",
         "drain_idle",
@@ -96,19 +96,19 @@ Consts = namedtuple(  # type: ignore[misc]  # (mypy wants literal names; these a
         "tol_sq",
         "two_r_sq",
         "limit",
-        "obs_reach_sq",
-        "rob_reach_sq",
-        "sta_reach",
-        "sta_inside_sq",
+        "obstacle_reach_sq",
+        "robot_reach_sq",
+        "station_reach",
+        "station_inside_sq",
         "count_sq",
         "charge_distance_sq",
         "wall_slide",
         "robot_slide",
         "cell_size",
         "partial_stride",
-        "obs_ring",
-        "rob_ring",
-        "sta_ring",
+        "obstacle_ring",
+        "robot_ring",
+        "station_ring",
     ),
 )
 """A launch's constants: the integer scalars, the robots per world, the compile-time ``grid``
@@ -131,14 +131,18 @@ def kernel_constants(A, n_robots, grid, swarm, states):
 
     rad, half = f("robot_radius"), f("arena_half")
     vmax = f("max_speed")
-    obs_range, rob_range = f("obstacle_range"), f("robot_range")
-    sta_range, sta_radius, sta_start = (
+    obstacle_range, robot_range = f("obstacle_range"), f("robot_range")
+    station_range, station_radius, station_ray_start = (
         f("station_range"),
         f("station_radius"),
         f("station_ray_start"),
     )
     count_range = f("count_range")
-    n_obs, n_rob, n_sta = values["n_obs_rays"], values["n_rob_rays"], values["n_sta_rays"]
+    n_obstacle, n_robot, n_station = (
+        values["n_obstacle_rays"],
+        values["n_robot_rays"],
+        values["n_station_rays"],
+    )
     lanes = variable(lanes_for(n_robots))
     derived = {
         "n_robots": n_robots,
@@ -152,14 +156,14 @@ def kernel_constants(A, n_robots, grid, swarm, states):
         "vmax": vmax,
         "dt": f("dt"),
         "dt64": p["dt"],
-        "obs_range": obs_range,
-        "rob_range": rob_range,
-        "sta_range": sta_range,
-        "sta_start": sta_start,
+        "obstacle_range": obstacle_range,
+        "robot_range": robot_range,
+        "station_range": station_range,
+        "station_ray_start": station_ray_start,
         # a ring's readings as products by 2 / range (layout.scaled_reading): once per launch
-        "obs_scale": layout.reading_scale(obs_range),
-        "rob_scale": layout.reading_scale(rob_range),
-        "sta_scale": layout.reading_scale(sta_range),
+        "obstacle_scale": layout.reading_scale(obstacle_range),
+        "robot_scale": layout.reading_scale(robot_range),
+        "station_scale": layout.reading_scale(station_range),
         "energy_scale": layout.reading_scale(p["energy_max"]),  # float64, as the energy
         "emax": p["energy_max"],
         "drain_idle": p["drain_idle"],
@@ -171,19 +175,19 @@ def kernel_constants(A, n_robots, grid, swarm, states):
         "tol_sq": ti.cast(p["charge_tolerance"] * p["charge_tolerance"], f32),
         "two_r_sq": 4.0 * rad * rad,
         "limit": half - rad,
-        "obs_reach_sq": (2.0 * rad + obs_range) * (2.0 * rad + obs_range),
-        "rob_reach_sq": (2.0 * rad + rob_range) * (2.0 * rad + rob_range),
-        "sta_reach": sta_start + sta_range + sta_radius,
-        "sta_inside_sq": ti.max(sta_radius - sta_start - INSIDE_MARGIN, 0.0) ** 2,
+        "obstacle_reach_sq": (2.0 * rad + obstacle_range) * (2.0 * rad + obstacle_range),
+        "robot_reach_sq": (2.0 * rad + robot_range) * (2.0 * rad + robot_range),
+        "station_reach": station_ray_start + station_range + station_radius,
+        "station_inside_sq": ti.max(station_radius - station_ray_start - INSIDE_MARGIN, 0.0) ** 2,
         "count_sq": count_range * count_range,
         "charge_distance_sq": ti.cast(p["charge_distance"] * p["charge_distance"], f32),
         "wall_slide": f("wall_slide"),
         "robot_slide": f("robot_slide"),
         "cell_size": 2.0 * half / ti.cast(values["grid_n"], f32),
         "partial_stride": values["node_stride"] // 2 * lanes,
-        "obs_ring": ring_of(0, n_obs, rad),
-        "rob_ring": ring_of(SECTORS * n_obs, n_rob, rad),
-        "sta_ring": ring_of(SECTORS * (n_obs + n_rob), n_sta, sta_radius),
+        "obstacle_ring": ring_of(0, n_obstacle, rad),
+        "robot_ring": ring_of(SECTORS * n_obstacle, n_robot, rad),
+        "station_ring": ring_of(SECTORS * (n_obstacle + n_robot), n_station, station_radius),
     }
     for name, value in derived.items():
         if name not in (
@@ -192,9 +196,9 @@ def kernel_constants(A, n_robots, grid, swarm, states):
             "states",
             "n_robots",
             "lanes",
-            "obs_ring",
-            "rob_ring",
-            "sta_ring",
+            "obstacle_ring",
+            "robot_ring",
+            "station_ring",
         ):
             derived[name] = variable(value)
     return Consts(**values, **derived)

@@ -86,25 +86,25 @@ def sense(
     """Sense (paper §3.1, §4.1): write robot ``r``'s readings into its input slots (``me``:
     :func:`robot_values`): ray-cast obstacle and robot rings, then the count sensor
     (aggregation) or, with the energy model, the station ring, energy and charging flag; a ring
-    reads ``2 d / range - 1``. The station ring's rays start ``sta_start`` from the robot's
+    reads ``2 d / range - 1``. The station ring's rays start ``station_ray_start`` from the robot's
     centre and see only the station, which nothing occludes (the original's
-    ``setChargingStationSensor``); within ``sta_inside_sq`` of the station's centre every such
+    ``setChargingStationSensor``); within ``station_inside_sq`` of the station's centre every such
     ray starts inside it and reads 0, so none is cast (the readings are the same:
     :data:`~swarmtai.kernels.constants.INSIDE_MARGIN`). The charging flag is +1 while the
     station holds the robot (``charging_input = selected``, the original's ``isCharging``) or if
     the last station step charged it (``charged``)."""
-    obs = ti.Vector([C.obs_range] * SECTORS, dt=f32)
-    rob = ti.Vector([C.rob_range] * SECTORS, dt=f32)
+    obstacle_distance = ti.Vector([C.obstacle_range] * SECTORS, dt=f32)
+    robot_distance = ti.Vector([C.robot_range] * SECTORS, dt=f32)
     # walls, only when one is within the obstacle sensor's reach
-    reach = C.rad + C.obs_range
+    reach = C.rad + C.obstacle_range
     if C.half - ti.abs(px) < reach or C.half - ti.abs(py) < reach:
         for i in ti.static(range(SECTORS)):
-            for j in range(C.n_obs_rays):
-                k = i * C.n_obs_rays + j
+            for j in range(C.n_obstacle_rays):
+                k = i * C.n_obstacle_rays + j
                 ux = c * A.rays[k, 0] - s * A.rays[k, 1]
                 uy = s * A.rays[k, 0] + c * A.rays[k, 1]
                 d = ray_walls(px + C.rad * ux, py + C.rad * uy, ux, uy, C.half)
-                obs[i] = ti.min(obs[i], d)
+                obstacle_distance[i] = ti.min(obstacle_distance[i], d)
     near = 0
     x0, x1, y0, y1 = neighbour_cells(A, C, w, r)
     for cx in range(x0, x1 + 1):
@@ -118,22 +118,35 @@ def sense(
                     d_sq = (qx - px) * (qx - px) + (qy - py) * (qy - py)
                     if d_sq < C.count_sq:
                         near += 1
-                    if d_sq < C.obs_reach_sq:
-                        cast_ring(obs, A.rays, C.obs_ring, c, s, px, py, C.rad, qx, qy)
-                    if d_sq < C.rob_reach_sq:
-                        cast_ring(rob, A.rays, C.rob_ring, c, s, px, py, C.rad, qx, qy)
+                    if d_sq < C.obstacle_reach_sq:
+                        cast_ring(
+                            obstacle_distance, A.rays, C.obstacle_ring, c, s, px, py, C.rad, qx, qy
+                        )
+                    if d_sq < C.robot_reach_sq:
+                        cast_ring(robot_distance, A.rays, C.robot_ring, c, s, px, py, C.rad, qx, qy)
     for k in ti.static(range(SECTORS)):
-        set_input(A, C, me, OBSTACLE + k, scaled_reading(obs[k], C.obs_scale))
-        set_input(A, C, me, ROBOT + k, scaled_reading(rob[k], C.rob_scale))
+        set_input(A, C, me, OBSTACLE + k, scaled_reading(obstacle_distance[k], C.obstacle_scale))
+        set_input(A, C, me, ROBOT + k, scaled_reading(robot_distance[k], C.robot_scale))
     if ti.static(energy):
-        sta = ti.Vector([C.sta_range] * SECTORS, dt=f32)
+        station_distance = ti.Vector([C.station_range] * SECTORS, dt=f32)
         p_sq = px * px + py * py
-        if p_sq < C.sta_inside_sq:  # every ray starts inside the station: every sector reads 0
-            sta = ti.Vector([0.0] * SECTORS, dt=f32)
-        elif p_sq < C.sta_reach * C.sta_reach:
-            cast_ring(sta, A.rays, C.sta_ring, c, s, px, py, C.sta_start, 0.0, 0.0)
+        if p_sq < C.station_inside_sq:  # every ray starts inside the station: every sector reads 0
+            station_distance = ti.Vector([0.0] * SECTORS, dt=f32)
+        elif p_sq < C.station_reach * C.station_reach:
+            cast_ring(
+                station_distance,
+                A.rays,
+                C.station_ring,
+                c,
+                s,
+                px,
+                py,
+                C.station_ray_start,
+                0.0,
+                0.0,
+            )
         for k in ti.static(range(SECTORS)):
-            set_input(A, C, me, STATION + k, scaled_reading(sta[k], C.sta_scale))
+            set_input(A, C, me, STATION + k, scaled_reading(station_distance[k], C.station_scale))
         set_input(A, C, me, ENERGY, ti.cast(scaled_reading(S.energy[r], C.energy_scale), f32))
         flag = W_OWNER if C.charging_input == INPUT_SELECTED else W_CHARGED
         charging = ti.cast(S.world[flag], i32) == r
