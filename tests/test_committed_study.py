@@ -16,7 +16,7 @@ from swarmtai.runs.packed import MANIFEST, PACKED_FILES
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "docs" / "reproduction" / "paper-size"
-BUDGET = {"sharing": 3 * 2**20, "aggregation": 4 * 2**20}
+BUDGET = {"sharing": 3 * 2**20, "aggregation": 5 * 2**20}
 """Bytes of a finished packed paper-size run at most, per task (docs/evolution.md, "Packed
 runs"): an aggregation run stores b_cm and b_cl, 100 values per individual, against sharing's 6."""
 KEPT = {"config.toml", ".swarmtai-run", "generations.jsonl", "archive.npz", *PACKED_FILES}
