@@ -131,13 +131,14 @@ STUDIES = {
     "quick": Study(
         "quick",
         "the paper's central contrast -- novelty search (NS-simple) against fitness-based "
-        "NEAT (Fit) on resource sharing -- sized to be able to answer in about an hour on a "
-        "2-core CPU: 20 seeds each, 100 generations, population 100, 5 trials, 50 "
+        "NEAT (Fit) on resource sharing -- sized to be able to answer within an hour on a "
+        "2-core CPU (20 minutes measured): 20 seeds each, 100 generations, population 100, "
+        "5 trials, 50 "
         "post-evaluation trials (trials keep the paper's 2500 steps)",
         ("sharing-fit", "sharing-ns"),
         20,
         QUICK_SIZE,
-        summary="NS-simple vs Fit on sharing, 20 seeds, sized for about an hour on 2 cores",
+        summary="NS-simple vs Fit on sharing, 20 seeds, about 20 minutes on 2 cores",
     ),
     "medium": Study(
         "medium",
