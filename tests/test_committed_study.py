@@ -23,23 +23,37 @@ KEPT = {"config.toml", ".swarmtai-run", "generations.jsonl", "archive.npz", *PAC
 """The files of a packed run: all that git may hold of a run."""
 
 
-def committed_files() -> dict[str, list[Path]]:
-    """Run name -> the files of it that git holds (the working tree's, outside a checkout)."""
+def committed_files() -> tuple[dict[str, list[Path]], dict[Path, int]]:
+    """Run name -> the files of it that git holds, and each file's size as git holds it (the
+    working tree's, outside a checkout): a study resuming a run meanwhile unpacks it in the
+    working tree, and its committed files are still what is checked."""
     where = "docs/reproduction/paper-size/runs"
+    sizes: dict[Path, int] = {}
     try:
         listed = subprocess.run(
-            ["git", "ls-files", "-z", where], cwd=ROOT, capture_output=True, check=True
+            ["git", "ls-files", "-s", "-z", where], cwd=ROOT, capture_output=True, check=True
         ).stdout.decode()
-        paths = [ROOT / p for p in listed.split("\0") if p]
+        entries = [e.split("\t", 1) for e in listed.split("\0") if e]
+        blobs = "".join(meta.split()[1] + "\n" for meta, _ in entries)
+        checked = subprocess.run(
+            ["git", "cat-file", "--batch-check=%(objectsize)"],
+            cwd=ROOT,
+            input=blobs.encode(),
+            capture_output=True,
+            check=True,
+        ).stdout.decode()
+        paths = [ROOT / path for _, path in entries]
+        sizes = dict(zip(paths, (int(n) for n in checked.split()), strict=True))
     except (OSError, subprocess.CalledProcessError):
         paths = [p for p in (ROOT / where).rglob("*") if p.is_file()]
+        sizes = {p: p.stat().st_size for p in paths}
     runs: dict[str, list[Path]] = defaultdict(list)
     for path in paths:
         runs[path.relative_to(ROOT / where).parts[0]].append(path)
-    return dict(sorted(runs.items()))
+    return dict(sorted(runs.items())), sizes
 
 
-RUNS = committed_files()
+RUNS, SIZES = committed_files()
 
 
 def test_the_study_holds_runs_and_its_report() -> None:
@@ -56,7 +70,7 @@ def test_a_committed_run_is_packed_and_within_budget(name: str) -> None:
     run = load_run(STUDY / "runs" / name)
     assert run.config["neat"]["population"] == 200  # the paper's size
     assert run.config["run"]["trials"] == 10
-    size = sum(p.stat().st_size for p in files)
+    size = sum(SIZES[p] for p in files)
     if run.finished and run.packed:
         assert size <= BUDGET[run.config["run"]["task"]], f"{name}: {size / 2**20:.2f} MiB"
         assert run.population(run.generations - 1)["fitness"].shape == (200,)
