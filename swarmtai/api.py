@@ -27,8 +27,7 @@ simulation runs. The names here are kept stable; modules not named here may chan
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -44,6 +43,7 @@ from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
 from swarmtai.assessment import GenomeEvaluation
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.values import SparseCounts
+from swarmtai.evolve import refuse_on_resume, started_run
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome, load_population, save_genome
 from swarmtai.observers import projection
@@ -126,54 +126,6 @@ def evaluate(
         measures=measures,
         arch=arch,
     )
-
-
-def refuse_on_resume(given: Mapping[str, object]) -> None:
-    """A resume takes the run's stored configuration: a user error naming the first option of
-    ``given`` (option name -> value, None: not given) that was given anyway."""
-    from swarmtai.errors import SwarmtaiError
-
-    extra = [name for name, value in given.items() if value is not None]
-    if extra:
-        raise SwarmtaiError(f"a resume uses the run's stored configuration; drop {extra[0]}")
-
-
-@contextmanager
-def started_run(
-    preset: str,
-    out: Path | None,
-    *,
-    seed: int | None = None,
-    generations: int | None = None,
-    population: int | None = None,
-    trials: int | None = None,
-    overrides: Sequence[str] = (),
-    overwrite: bool = False,
-    arch: str = "cpu",
-) -> Iterator[Any]:
-    """A new run of ``preset``, open in ``out`` (None: ``runs/PRESET-sSEED``), as ``swarmtai
-    evolve --preset`` and :func:`evolve` start one: its configuration built and checked
-    (:func:`swarmtai.config.run_config`), then its folder (:func:`swarmtai.runs.new_run`),
-    then the Taichi backend, all before anything is written (an error exit then has no Taichi
-    threads to tear down, and a backend that cannot start fails first)."""
-    from swarmtai.config import run_config
-    from swarmtai.runs.layout import run_dir_name
-    from swarmtai.runs.lifecycle import new_run
-    from swarmtai.sim import backend
-
-    config = run_config(
-        preset,
-        overrides,
-        seed=seed,
-        generations=generations,
-        population=population,
-        trials=trials,
-    )
-    run_dir = out if out is not None else Path("runs") / run_dir_name(preset, config.run.seed)
-    with new_run(
-        run_dir, config, overwrite=overwrite, before_writing=lambda: backend.init(arch)
-    ) as run:
-        yield run
 
 
 def evolve(

@@ -144,7 +144,7 @@ def evolve(
     arch: str,
 ) -> None:
     """Evolve controllers: `--preset NAME` starts a run, `--resume RUN_DIR` continues one."""
-    from swarmtai.api import refuse_on_resume, started_run
+    from swarmtai.evolve import refuse_on_resume, started_run
     from swarmtai.runs.lifecycle import resumed_run
 
     if (preset is None) == (resume_dir is None):
