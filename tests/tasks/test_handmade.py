@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -19,12 +18,6 @@ from swarmtai.tasks.sharing import Sharing
 from swarmtai.world.layout import CHARGING, ENERGY, OBSTACLE, ROBOT, STATION, InputSlot
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture(scope="module")
-def script():
-    """The builder, as the rule tests below call it."""
-    return SimpleNamespace(handmade=handmade_sharing)
 
 
 def test_the_committed_example_is_what_the_builder_makes() -> None:
@@ -52,48 +45,48 @@ def test_its_sizes_come_from_the_task() -> None:
         handmade_sharing(Narrow())
 
 
-def outputs(script, **changes: float) -> tuple[float, float, bool]:
+def outputs(**changes: float) -> tuple[float, float, bool]:
     """(left wheel, right wheel, stopped) for an input vector: nothing in sight, full energy,
     not charging, changed by ``changes`` (input index -> reading)."""
     x = np.ones(26)
     x[CHARGING] = -1.0
     for index, value in changes.items():
         x[int(index)] = value
-    net = compile_genome(script.handmade())
+    net = compile_genome(handmade_sharing())
     values = activate(net, x)
     left, right, stop = values[26:29]
     return float(left), float(right), bool(stop > 0.5)
 
 
-def test_a_full_robot_with_no_station_near_parks(script) -> None:
-    assert outputs(script)[2]
+def test_a_full_robot_with_no_station_near_parks() -> None:
+    assert outputs()[2]
 
 
-def test_a_charging_robot_stops_until_full_then_leaves(script) -> None:
+def test_a_charging_robot_stops_until_full_then_leaves() -> None:
     near = {str(STATION + k): -1.0 for k in range(8)}  # on the station: every ray starts inside
-    assert outputs(script, **near, **{str(CHARGING): 1.0, str(ENERGY): 0.2})[2]
-    left, right, stopped = outputs(script, **near, **{str(CHARGING): 1.0, str(ENERGY): 1.0})
+    assert outputs(**near, **{str(CHARGING): 1.0, str(ENERGY): 0.2})[2]
+    left, right, stopped = outputs(**near, **{str(CHARGING): 1.0, str(ENERGY): 1.0})
     assert not stopped
     assert left > 0.5  # drives on, forward
     assert right > 0.5
 
 
 @pytest.mark.parametrize(("sector", "turn"), [(2, "left"), (6, "right")])
-def test_a_hungry_robot_turns_towards_the_station(script, sector: int, turn: str) -> None:
-    left, right, stopped = outputs(script, **{str(ENERGY): 0.0, str(STATION + sector): -0.5})
+def test_a_hungry_robot_turns_towards_the_station(sector: int, turn: str) -> None:
+    left, right, stopped = outputs(**{str(ENERGY): 0.0, str(STATION + sector): -0.5})
     assert not stopped
     assert (right > left) == (turn == "left")
 
 
-def test_a_hungry_robot_waits_behind_the_charging_one(script) -> None:
+def test_a_hungry_robot_waits_behind_the_charging_one() -> None:
     """Near the station, a robot 2 cm ahead (robot sector 0 at 2 * 0.02 / 0.25 - 1): stop; with
     the way clear it goes on."""
     near = {str(STATION): -0.8, str(ENERGY): 0.0}
-    assert outputs(script, **near, **{str(ROBOT): 2 * 0.02 / 0.25 - 1})[2]
-    assert not outputs(script, **near)[2]
+    assert outputs(**near, **{str(ROBOT): 2 * 0.02 / 0.25 - 1})[2]
+    assert not outputs(**near)[2]
 
 
-def test_walls_turn_it_away(script) -> None:
+def test_walls_turn_it_away() -> None:
     """A wall close on the front-left turns a searching robot right (left wheel faster)."""
-    left, right, _ = outputs(script, **{str(ENERGY): 0.0, str(OBSTACLE + 1): -0.8})
+    left, right, _ = outputs(**{str(ENERGY): 0.0, str(OBSTACLE + 1): -0.8})
     assert left > right
