@@ -162,7 +162,7 @@ STUDIES = {
         "the central contrasts at the paper's full size (population 200, 10 trials, 100 "
         "post-evaluation trials): first Fit against NS-simple on sharing, 10 seeds each, 400 "
         "generations; then Fit against NS-cmcl on aggregation, 5 seeds each, 250 generations "
-        "(about 12-15 core-hours)",
+        "(about 16 core-hours, measured on a 2-core CPU)",
         ("sharing-fit", "sharing-ns", "aggregation-fit", "aggregation-ns-cmcl"),
         10,
         summary="the central contrasts at full size: 10 + 10 sharing, then 5 + 5 aggregation",
