@@ -199,12 +199,16 @@ def test_the_extension_study_is_checked_against_its_own_claims() -> None:
     assert "## Numbers" not in text  # a claims-only file has no empty sections
 
 
+# 100 generations: a tiny-sharing generation takes about 25 ms after the first (which compiles
+# for about 10 s), so with 5 generations both runs could end in the instant between the first
+# checkpoint and the SIGTERM taking effect, and nothing would be left to resume (seen 1 time in
+# 7 on an idle machine); 100 leave seconds for the stop to land part-way.
 STUDY_SCRIPT = """
 import sys
 from pathlib import Path
 from swarmtai.errors import StoppedError
 from swarmtai.reproduce import Study, reproduce
-study = Study("tiny", "two smoke runs", ("tiny-sharing",), 2, ("run.generations=5",))
+study = Study("tiny", "two smoke runs", ("tiny-sharing",), 2, ("run.generations=100",))
 try:
     reproduce(study, Path(sys.argv[1]), command="test", compact=True)
 except StoppedError as exc:
