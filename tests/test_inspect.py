@@ -233,6 +233,17 @@ def packed_root(runs_root: Path, tmp_path_factory) -> Path:
     return root
 
 
+@pytest.mark.parametrize("path", sorted(NOTEBOOKS.glob("*.ipynb")), ids=lambda p: p.stem)
+def test_every_notebook_cell_has_its_own_id(path: Path) -> None:
+    """nbformat 4.5 requires a cell id; a cell without one is given a random id on every read
+    (and a warning), so the committed file would change each time a user opens and saves it."""
+    notebook = json.loads(path.read_text())
+    assert (notebook["nbformat"], notebook["nbformat_minor"]) >= (4, 5)
+    ids = [cell.get("id") for cell in notebook["cells"]]
+    assert None not in ids
+    assert len(set(ids)) == len(ids)
+
+
 @pytest.mark.parametrize(
     ("name", "packed"),
     [
