@@ -8,7 +8,7 @@ from pathlib import Path
 
 import click
 
-from swarmtai.cli.options import ARCH, ONLY_TASKS
+from swarmtai.cli.options import ARCH, ONLY_TASKS, GivenPath
 from swarmtai.errors import SwarmtaiError
 from swarmtai.tasks import SCALING_TASK, TASKS
 
@@ -35,7 +35,7 @@ def bench() -> None:
 @click.option(
     "--population",
     "population_path",
-    type=click.Path(path_type=Path),
+    type=GivenPath(),
     help="Also measure these genomes (a population file, such as those in benchmarks/, or a "
     "run directory's latest population), beside as many random ones; --genomes is then their "
     "number.",
@@ -75,9 +75,7 @@ def bench_sim_command(
 
 
 @bench.command("compare")
-@click.argument(
-    "checkouts", nargs=-1, required=True, type=click.Path(path_type=Path, file_okay=False)
-)
+@click.argument("checkouts", nargs=-1, required=True, type=GivenPath(file_okay=False))
 @click.option("--genomes", type=click.IntRange(min=1), default=200, show_default=True)
 @click.option("--trials", type=click.IntRange(min=1), default=10, show_default=True)
 @click.option("--steps", type=click.IntRange(min=50), default=1000, show_default=True)
@@ -92,7 +90,7 @@ def bench_sim_command(
 @click.option(
     "--population",
     "population_path",
-    type=click.Path(path_type=Path),
+    type=GivenPath(),
     help="Also time these genomes (as bench sim --population).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
@@ -147,7 +145,7 @@ def bench_scaling_command(steps: int, task_name: str, as_json: bool, arch: str) 
 @click.option("--repeats", type=click.IntRange(min=1), default=2, show_default=True)
 @click.option(
     "--benchmarks",
-    type=click.Path(path_type=Path),
+    type=GivenPath(),
     default=Path("benchmarks"),
     show_default=True,
     help="The folder of the committed evolved populations, TASK-evolved.json.gz (the "

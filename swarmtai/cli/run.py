@@ -12,7 +12,7 @@ from typing import Any
 import click
 import numpy as np
 
-from swarmtai.cli.options import ARCH, PLACEMENT_SEED
+from swarmtai.cli.options import ARCH, PLACEMENT_SEED, GivenPath
 from swarmtai.errors import SwarmtaiError
 from swarmtai.tasks import TASKS
 from swarmtai.text import plural
@@ -20,20 +20,20 @@ from swarmtai.world.layout import MAX_ROBOTS
 
 
 @click.command()
-@click.argument("genome_path", metavar="GENOME.json", type=click.Path(path_type=Path))
+@click.argument("genome_path", metavar="GENOME.json", type=GivenPath())
 @click.option("--task", "task_name", required=True, help=f"{' or '.join(TASKS)}.")
 @click.option("--trials", type=click.IntRange(min=1, max=100_000), default=10, show_default=True)
 @PLACEMENT_SEED
 @click.option(
     "--poses",
     "poses_path",
-    type=click.Path(path_type=Path),
+    type=GivenPath(),
     help='Fix every trial\'s start: {"robots": [[x, y, theta], ...]}.',
 )
 @click.option(
     "--trace",
     "trace_path",
-    type=click.Path(path_type=Path),
+    type=GivenPath(),
     help="Write per-step arrays (pose, energy, inputs, outputs, charging) to this .npz.",
 )
 @click.option(
@@ -116,14 +116,12 @@ def evaluate(
 
 @click.command()
 @click.option("--preset", help="A preset of experiments.toml (see `swarmtai presets`).")
-@click.option("--resume", "resume_dir", type=click.Path(path_type=Path), help="Continue this run.")
+@click.option("--resume", "resume_dir", type=GivenPath(), help="Continue this run.")
 @click.option("--seed", type=click.IntRange(min=0), help="Shortcut for --set run.seed=N.")
 @click.option("--generations", type=click.IntRange(min=1), help="Shortcut for run.generations.")
 @click.option("--population", type=click.IntRange(min=2), help="Shortcut for neat.population.")
 @click.option("--trials", type=click.IntRange(min=1), help="Shortcut for run.trials.")
-@click.option(
-    "--out", type=click.Path(path_type=Path), help="Run directory (default runs/PRESET-sSEED)."
-)
+@click.option("--out", type=GivenPath(), help="Run directory (default runs/PRESET-sSEED).")
 @click.option(
     "--set", "overrides", multiple=True, metavar="SECTION.KEY=VALUE", help="Override any value."
 )
@@ -223,7 +221,7 @@ def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
 
 
 @click.command()
-@click.argument("target", metavar="RUN_DIR|GENOME.json", type=click.Path(path_type=Path))
+@click.argument("target", metavar="RUN_DIR|GENOME.json", type=GivenPath())
 @click.option(
     "--generation", type=click.IntRange(min=0), help="Replay this generation's best genome."
 )
@@ -237,9 +235,7 @@ def _run_evolution(run: Any, *, arch: str, quiet: bool) -> None:
 @click.option("--trials", type=click.IntRange(min=1, max=10_000), default=1, show_default=True)
 @PLACEMENT_SEED
 @click.option("--steps", type=click.IntRange(min=1), help="Steps per trial (default: the run's).")
-@click.option(
-    "--rrd", "rrd_path", required=True, type=click.Path(path_type=Path), help="Output recording."
-)
+@click.option("--rrd", "rrd_path", required=True, type=GivenPath(), help="Output recording.")
 @ARCH
 def replay(
     target: Path,
@@ -307,8 +303,8 @@ def presets() -> None:
 
 
 @click.command("save-population")
-@click.argument("run_dir", metavar="RUN_DIR", type=click.Path(path_type=Path))
-@click.argument("out", metavar="OUT.json.gz", type=click.Path(path_type=Path))
+@click.argument("run_dir", metavar="RUN_DIR", type=GivenPath())
+@click.argument("out", metavar="OUT.json.gz", type=GivenPath())
 @click.option("--overwrite", is_flag=True, help="Replace OUT if it exists.")
 def save_population(run_dir: Path, out: Path, overwrite: bool) -> None:
     """Save a run's latest population (its checkpoint's genomes) as a population file, which

@@ -10,17 +10,15 @@ from pathlib import Path
 
 import click
 
-from swarmtai.cli.options import ARCH
+from swarmtai.cli.options import ARCH, GivenPath
 from swarmtai.errors import SwarmtaiError
 from swarmtai.reproduce import STUDIES
 from swarmtai.text import plural
 
 
 @click.command()
-@click.argument("runs_dir", metavar="RUNS_DIR", type=click.Path(path_type=Path))
-@click.option(
-    "--out", "out_dir", required=True, type=click.Path(path_type=Path), help="Report folder."
-)
+@click.argument("runs_dir", metavar="RUNS_DIR", type=GivenPath())
+@click.option("--out", "out_dir", required=True, type=GivenPath(), help="Report folder.")
 @click.option(
     "--unfinished", is_flag=True, help="Include unfinished runs (left out and listed by default)."
 )
@@ -36,7 +34,7 @@ def report(runs_dir: Path, out_dir: Path, unfinished: bool) -> None:
 
 
 @click.command()
-@click.argument("target", metavar="RUN_DIR|FOLDER", type=click.Path(path_type=Path))
+@click.argument("target", metavar="RUN_DIR|FOLDER", type=GivenPath())
 def pack(target: Path) -> None:
     """Pack a run directory, or every run below FOLDER, into the packed layout: what the
     report, the notebooks, replay --best and a resume need, in a few compressed files (scores
@@ -62,7 +60,7 @@ def pack(target: Path) -> None:
 @click.command()
 @click.option("--preset", "presets_", multiple=True, required=True, help="Repeat for several.")
 @click.option("--seeds", required=True, help="e.g. 0-29 or 0,3,5-7.")
-@click.option("--out", type=click.Path(path_type=Path), default=Path("runs"), show_default=True)
+@click.option("--out", type=GivenPath(), default=Path("runs"), show_default=True)
 @click.option("--address", help="Ray cluster address (default: a local Ray instance).")
 @click.option("--cpus-per-run", type=click.FloatRange(min=0.1), default=1.0, show_default=True)
 @click.option("--gpus-per-run", type=click.FloatRange(min=0.0), default=0.0, show_default=True)
@@ -139,7 +137,7 @@ def sweep(
     metavar="SECTION.KEY=VALUE",
     help="Change a value in every run (after the study's own sizes).",
 )
-@click.option("--out", type=click.Path(path_type=Path), help="Default: reproduction-STUDY.")
+@click.option("--out", type=GivenPath(), help="Default: reproduction-STUDY.")
 @click.option("--address", help="Ray cluster address (default: a local Ray instance).")
 @click.option("--cpus-per-run", type=click.FloatRange(min=0.1), default=1.0, show_default=True)
 @click.option("--gpus-per-run", type=click.FloatRange(min=0.0), default=0.0, show_default=True)
