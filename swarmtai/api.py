@@ -43,10 +43,11 @@ from swarmtai.analysis.som import BehaviourMap, pooled_behaviours, train_map
 from swarmtai.assessment import GenomeEvaluation
 from swarmtai.behaviours import BEHAVIOURS
 from swarmtai.behaviours.values import SparseCounts
-from swarmtai.evolve import refuse_on_resume, started_run
+from swarmtai.evolve import evolve_run, refuse_on_resume, started_run
 from swarmtai.neat.genome import Genome
 from swarmtai.neat.genome_json import load_genome, load_population, save_genome
-from swarmtai.observers import projection
+from swarmtai.observers import make_observers, projection
+from swarmtai.runs.lifecycle import resumed_run
 from swarmtai.runs.read import Run, load_run
 from swarmtai.tasks import TASKS, get_task
 
@@ -149,10 +150,6 @@ def evolve(
     progress lines on stderr. Bad input is a :class:`~swarmtai.errors.SwarmtaiError`, raised
     before anything is written; the recording (run.rrd) is written as the preset asks.
     """
-    from swarmtai.evolve import evolve_run
-    from swarmtai.observers import make_observers
-    from swarmtai.runs.lifecycle import resumed_run
-
     out = Path(out)
     if resume:
         refuse_on_resume(

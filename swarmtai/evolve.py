@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from swarmtai.behaviours.values import from_arrays, to_arrays
-from swarmtai.config import Config
+from swarmtai.config import Config, run_config
 from swarmtai.errors import SwarmtaiError
 from swarmtai.evaluation import evaluate_phenotypes
 from swarmtai.interrupt import deferred_interrupt
@@ -41,7 +41,7 @@ from swarmtai.neat.genome_json import load_genome
 from swarmtai.neat.phenotype import compile_genome
 from swarmtai.neat.population import Population
 from swarmtai.runs.checkpoint import Checkpoint
-from swarmtai.runs.layout import best_path, population_path, read_npz
+from swarmtai.runs.layout import best_path, population_path, read_npz, run_dir_name
 from swarmtai.runs.lifecycle import OpenRun, discard_after, new_run, resumed_run
 from swarmtai.runs.read import read_records
 from swarmtai.runs.safety import write_run_config
@@ -403,10 +403,7 @@ def started_run(
     (:func:`swarmtai.config.run_config`), then its folder (:func:`swarmtai.runs.new_run`),
     then the Taichi backend, all before anything is written (an error exit then has no Taichi
     threads to tear down, and a backend that cannot start fails first)."""
-    from swarmtai.config import run_config
-    from swarmtai.runs.layout import run_dir_name
-    from swarmtai.runs.lifecycle import new_run
-    from swarmtai.sim import backend
+    from swarmtai.sim import backend  # as the simulator: imported when a run starts
 
     config = run_config(
         preset,
