@@ -133,8 +133,7 @@ STUDIES = {
         "the paper's central contrast -- novelty search (NS-simple) against fitness-based "
         "NEAT (Fit) on resource sharing -- sized to be able to answer within an hour on a "
         "2-core CPU (20 minutes measured): 20 seeds each, 100 generations, population 100, "
-        "5 trials, 50 "
-        "post-evaluation trials (trials keep the paper's 2500 steps)",
+        "5 trials, 50 post-evaluation trials (trials keep the paper's 2500 steps)",
         ("sharing-fit", "sharing-ns"),
         20,
         QUICK_SIZE,
